@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.20)
+project(flsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLSIM_WERROR "Treat warnings as errors" OFF)
+option(FLSIM_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
+option(FLSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLSIM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+add_library(flsim_warnings INTERFACE)
+target_compile_options(flsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(FLSIM_WERROR)
+  target_compile_options(flsim_warnings INTERFACE -Werror)
+endif()
+if(FLSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+# One target per module; dependencies point one way (see ../shared/DESIGN.md).
+function(flsim_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(flsim_${name} STATIC ${M_SOURCES})
+  target_include_directories(flsim_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(flsim_${name} PUBLIC ${M_DEPS} PRIVATE flsim_warnings)
+endfunction()
+
+flsim_module(util
+  SOURCES src/util/error.cpp src/util/staged_output.cpp src/util/npy.cpp src/util/image_io.cpp
+          src/util/yaml_reader.cpp
+  DEPS Eigen3::Eigen yaml-cpp ${OpenCV_LIBS})
+target_include_directories(flsim_util SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+flsim_module(geometry
+  SOURCES src/geometry/pose.cpp
+  DEPS flsim_util Eigen3::Eigen)
+flsim_module(scene
+  SOURCES src/scene/scene_description.cpp src/scene/scene_loader.cpp src/scene/mesh.cpp
+          src/scene/ray_scene.cpp src/scene/seabed_texture.cpp
+  DEPS flsim_geometry embree assimp::assimp yaml-cpp ${OpenCV_LIBS})
+flsim_module(sonar
+  SOURCES src/sonar/sonar_config.cpp src/sonar/sonar_config_yaml.cpp src/sonar/projection.cpp
+          src/sonar/renderer.cpp src/sonar/fan_remap.cpp src/sonar/frame_io.cpp
+          src/sonar/validate_projection.cpp
+  DEPS flsim_scene TBB::tbb nlohmann_json::nlohmann_json)
+
+add_executable(flsim src/cli/main.cpp src/cli/render_cmd.cpp src/cli/validate_cmd.cpp
+                     src/cli/bench_cmd.cpp)
+target_link_libraries(flsim PRIVATE flsim_sonar CLI11::CLI11 flsim_warnings)
+target_compile_definitions(flsim PRIVATE FLSIM_VERSION="${PROJECT_VERSION}")
+set_target_properties(flsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(FLSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

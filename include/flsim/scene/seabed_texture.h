@@ -1,0 +1,58 @@
+#pragma once
+// Procedural seabed micro-relief, stored as a periodic table of surface slopes so the renderer
+// perturbs the seabed normal with one bilinear lookup per hit. Heights are fractal value noise
+// (several octaves) plus optional sand ripples; only their gradient is kept.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "flsim/scene/scene_description.h"
+
+namespace flsim {
+
+class SeabedTexture {
+ public:
+  static constexpr int kSize = 1024;      // cells per side (periodic)
+  static constexpr double kCellM = 0.05;  // [m] cell size; period 51.2 m
+
+  SeabedTexture() = default;
+  explicit SeabedTexture(const SeabedSpec& spec);
+
+  /// Slope (dh/dx, dh/dy) of the micro-relief at map position (x, y); bilinear, thread-safe.
+  void slope(float x, float y, float& sx, float& sy) const {
+    sx = sy = 0.0f;
+    if (!sx_.empty()) {
+      const float fx = x * kInvCell, fy = y * kInvCell;
+      const float flx = std::floor(fx), fly = std::floor(fy);
+      const float ax = fx - flx, ay = fy - fly;
+      const int ix = static_cast<int>(static_cast<int64_t>(flx) & (kSize - 1));
+      const int iy = static_cast<int>(static_cast<int64_t>(fly) & (kSize - 1));
+      const int jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
+      const size_t a = size_t(iy) * kSize + ix, b = size_t(iy) * kSize + jx;
+      const size_t c = size_t(jy) * kSize + ix, d = size_t(jy) * kSize + jx;
+      sx = lerp2(sx_[a], sx_[b], sx_[c], sx_[d], ax, ay);
+      sy = lerp2(sy_[a], sy_[b], sy_[c], sy_[d], ax, ay);
+    }
+    if (ripple_k_ != 0.0f) {
+      // h = (A) sin(k (x cos t + y sin t)) -> slope = A k cos(.) (cos t, sin t).
+      const float s = ripple_slope_ * std::cos(ripple_k_ * (x * ripple_cos_ + y * ripple_sin_));
+      sx += s * ripple_cos_;
+      sy += s * ripple_sin_;
+    }
+  }
+
+  /// RMS magnitude of the noise slope (ripples excluded); equals SeabedSpec::roughness.
+  double rmsSlope() const;
+
+ private:
+  static constexpr float kInvCell = static_cast<float>(1.0 / kCellM);
+  static float lerp2(float a, float b, float c, float d, float ax, float ay) {
+    const float top = a + (b - a) * ax, bot = c + (d - c) * ax;
+    return top + (bot - top) * ay;
+  }
+
+  std::vector<float> sx_, sy_;  // kSize x kSize, row-major (y rows)
+  float ripple_k_{0.0f}, ripple_cos_{1.0f}, ripple_sin_{0.0f}, ripple_slope_{0.0f};
+};
+
+}  // namespace flsim

@@ -1,0 +1,67 @@
+#pragma once
+// The polar -> fan remap, precomputed once per sonar config: each fan pixel stores the polar
+// cell it samples and its bilinear weights, so forming the fan image is one gather per pixel.
+#include <cstdint>
+#include <vector>
+
+#include "flsim/sonar/projection.h"
+
+namespace flsim {
+
+class FanRemap {
+ public:
+  FanRemap() = default;
+  /// `bearings` ascending [rad]; bins of `bin_m` metres starting at range 0.
+  FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m);
+
+  /// Bilinear gather of a [beam][bin] array into a [v][u] image; pixels outside the fan get 0.
+  template <typename In, typename Out>
+  void bilinear(const In* polar, Out* fan, int row_begin, int row_end) const;
+  /// Nearest-cell gather (for ids and ranges).
+  template <typename T>
+  void nearest(const T* polar, T* fan, int row_begin, int row_end) const;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  /// Fan pixels inside the fan.
+  size_t coveredPixels() const;
+
+ private:
+  int width_{0}, height_{0}, bins_{0};
+  std::vector<int32_t> cell_;     // index of cell (b0, k0), -1 outside the fan
+  std::vector<int32_t> nearest_;  // index of the nearest cell, -1 outside
+  std::vector<float> wb_, wk_;    // weight of b0 + 1 and of k0 + 1
+  std::vector<int32_t> db_;       // offset to beam b0 + 1 (0 at the last beam)
+  std::vector<int32_t> dk_;       // offset to bin k0 + 1 (0 at the last bin)
+};
+
+template <typename In, typename Out>
+void FanRemap::bilinear(const In* polar, Out* fan, int row_begin, int row_end) const {
+  for (int v = row_begin; v < row_end; ++v) {
+    for (int u = 0; u < width_; ++u) {
+      const size_t p = size_t(v) * width_ + u;
+      const int32_t c = cell_[p];
+      if (c < 0) {
+        fan[p] = Out(0);
+        continue;
+      }
+      const float wb = wb_[p], wk = wk_[p];
+      const float a = float(polar[c]), b = float(polar[c + dk_[p]]);
+      const float d = float(polar[c + db_[p]]), e = float(polar[c + db_[p] + dk_[p]]);
+      const float val = (1 - wb) * ((1 - wk) * a + wk * b) + wb * ((1 - wk) * d + wk * e);
+      if constexpr (sizeof(Out) == 1) fan[p] = Out(val + 0.5f);
+      else fan[p] = Out(val);
+    }
+  }
+}
+
+template <typename T>
+void FanRemap::nearest(const T* polar, T* fan, int row_begin, int row_end) const {
+  for (int v = row_begin; v < row_end; ++v)
+    for (int u = 0; u < width_; ++u) {
+      const size_t p = size_t(v) * width_ + u;
+      fan[p] = nearest_[p] < 0 ? T(0) : polar[nearest_[p]];
+    }
+}
+
+}  // namespace flsim

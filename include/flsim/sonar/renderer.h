@@ -1,0 +1,76 @@
+#pragma once
+// The Embree ray-cast FLS renderer. Construction precomputes everything that depends only on
+// the model (ray directions in S, elevation weights, loss and TVG tables, the azimuth kernel,
+// the fan remap); render() is then a pure function of (sonar pose, seed, frame index) writing
+// into caller-owned SonarFrame state. Work is split over beams with TBB; every random number
+// is a hash of its keys, so the output is bit-identical for any thread count.
+#include <cstdint>
+#include <vector>
+
+#include "flsim/scene/ray_scene.h"
+#include "flsim/scene/scene_description.h"
+#include "flsim/sonar/fan_remap.h"
+#include "flsim/sonar/projection.h"
+#include "flsim/sonar/sonar_config.h"
+#include "flsim/sonar/sonar_frame.h"
+
+namespace flsim {
+
+class SonarRenderer {
+ public:
+  /// `config` must be valid (validate() is called). `water` gives absorption at the sonar's
+  /// frequency; `depth_m` the depth it is evaluated at.
+  SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water, double depth_m);
+
+  /// Renders the frame seen from X_MS (the sonar frame in the map frame).
+  /// `seed` fixes the speckle of the scene; `frame_index` the per-frame noise.
+  void render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& frame) const;
+
+  /// The benchmark baseline: casts exactly the rays render() casts, the same way, and does no
+  /// image formation. Returns the number of hits (so the work cannot be optimised away).
+  long castOnly(const Isometry3& X_MS) const;
+
+  /// Bilinear fan image of the linear intensity of `frame` (into frame.fan_intensity).
+  void formFanIntensity(SonarFrame& frame) const;
+
+  const SonarConfig& config() const { return config_; }
+  const ProjectionModel& projection() const { return projection_; }
+  const std::vector<double>& bearings() const { return bearings_; }
+  const FanRemap& fanRemap() const { return remap_; }
+  double absorptionDbPerM() const { return absorption_db_per_m_; }
+
+ private:
+  template <typename HitFn>
+  void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, HitFn&& on_hit) const;
+  void formBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, uint64_t seed,
+                uint64_t frame_index, SonarFrame& f) const;
+  void leakAndCompress(int beam_begin, int beam_end, uint64_t seed, uint64_t frame_index, SonarFrame& f) const;
+
+  const RayScene& scene_;
+  SonarConfig config_;
+  ProjectionModel projection_;
+  std::vector<double> bearings_;
+  int bins_{0};
+  int rays_per_beam_{0};
+  double absorption_db_per_m_{0.0};
+
+  // Ray table, [beam][ray] with ray = sub * elevation_rays + k; directions in S.
+  std::vector<float> dir_x_, dir_y_, dir_z_;
+  std::vector<float> ray_weight_;    // elevation pattern x solid angle share
+  std::vector<float> el_x_, el_y_, el_z_;  // unit elevation tangent, for the range footprint
+  std::vector<float> az_x_, az_y_;         // unit azimuth tangent (z = 0)
+  std::vector<float> beam_dtheta_;  // [rad] azimuth extent of one sub-beam ray per beam
+  float dphi_{0.0f};                // [rad] elevation extent of one ray
+
+  std::vector<float> loss_;  // per bin: spreading and absorption (1 when off)
+  std::vector<float> tvg_;   // per bin: time-varied gain (1 when off)
+  std::vector<float> kernel_;  // azimuth main lobe taps, centred; size 2K + 1
+  float sidelobe_floor_{0.0f};
+  std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
+  FanRemap remap_;
+};
+
+/// log2 to ~1e-4 (enough for an 8-bit display), vectorisable.
+float fastLog2(float x);
+
+}  // namespace flsim

@@ -1,0 +1,36 @@
+#pragma once
+// One rendered frame: the state a render writes into. Allocated once per size and reused, so
+// rendering a stream of frames allocates nothing. Polar arrays are beam-major
+// ([beam][bin], beams in ascending bearing: starboard first); fan arrays are row-major
+// ([v][u], apex at the bottom centre, starboard on the right).
+#include <cstdint>
+#include <vector>
+
+namespace flsim {
+
+/// Ground-truth instance ids: 0 no echo, 1 seabed, 2 + j asset j.
+constexpr uint16_t kNoEcho = 0;
+constexpr uint16_t kSeabedInstance = 1;
+constexpr uint16_t assetInstance(size_t j) { return static_cast<uint16_t>(2 + j); }
+
+struct SonarFrame {
+  int beams{0}, bins{0}, width{0}, height{0};
+  std::vector<float> polar;              // linear intensity after TVG (what is compressed)
+  std::vector<uint8_t> polar_u8;         // display value
+  std::vector<uint16_t> polar_instance;  // strongest-return instance id
+  std::vector<float> polar_range;        // [m] range of that return (0 = none)
+  std::vector<uint8_t> fan;
+  std::vector<uint16_t> fan_instance;
+  std::vector<float> fan_range;  // [m]
+  std::vector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
+
+  // Scratch (kept to avoid reallocation).
+  std::vector<float> echo;  // [beam][bin] accumulated echo before leakage
+  std::vector<float> peak;  // [beam][bin] strongest single contribution
+  std::vector<float> prefix;  // [(beam+1)][bin] beam-wise prefix sums for side lobes
+
+  void resize(int n_beams, int n_bins, int w, int h);
+  size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
+};
+
+}  // namespace flsim

@@ -1,0 +1,39 @@
+#pragma once
+// All-or-nothing output. Files are written into a staging directory beside the destination and
+// moved into place by commit(); if anything throws first, the destructor removes the staging
+// directory (and any parent directories it had to create), so a failed run leaves nothing.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace flsim {
+
+class StagedOutput {
+ public:
+  /// Prepares staging for `out_dir`. Throws Error naming the directory when it cannot be
+  /// created or written (a path under a regular file, a read-only filesystem, ...).
+  explicit StagedOutput(std::filesystem::path out_dir);
+  ~StagedOutput();
+  StagedOutput(const StagedOutput&) = delete;
+  StagedOutput& operator=(const StagedOutput&) = delete;
+
+  /// Where to write the file `name` (relative, may contain sub-directories) before commit.
+  std::filesystem::path path(const std::string& name) const;
+  /// Moves every staged file into the destination, replacing files of the same name.
+  void commit();
+  const std::filesystem::path& destination() const { return out_dir_; }
+
+ private:
+  void rollback() noexcept;
+
+  std::filesystem::path out_dir_;
+  std::filesystem::path staging_;
+  std::vector<std::filesystem::path> created_parents_;
+  bool committed_{false};
+};
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
+/// reader never sees a torn file. Throws Error naming the path on failure.
+void writeFileAtomic(const std::filesystem::path& path, const std::string& bytes);
+
+}  // namespace flsim

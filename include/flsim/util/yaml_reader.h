@@ -1,0 +1,52 @@
+#pragma once
+// Strict YAML reading. Every struct is read from YAML in exactly one place, through YamlMap,
+// which knows where it is ("plant.yaml: assets[1].pose") so errors name the file and key, and
+// which rejects keys nobody asked for instead of silently ignoring a typo.
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+namespace flsim {
+
+/// Parses a YAML file; throws Error("<path>: line L, column C: <reason>") on failure.
+YAML::Node loadYamlFile(const std::string& path);
+
+/// A YAML mapping being read. Call finish() after reading to reject unknown keys.
+class YamlMap {
+ public:
+  /// Throws unless `node` is a mapping. `context` prefixes every error ("file.yaml: sonar").
+  YamlMap(const YAML::Node& node, std::string context);
+
+  bool has(const std::string& key) const;
+  /// Context string for a child key, e.g. "plant.yaml: assets[0].mesh".
+  std::string where(const std::string& key) const;
+  const std::string& context() const { return context_; }
+
+  /// A finite number; throws naming the key when it is missing, not a number, or NaN/inf.
+  double number(const std::string& key);
+  double number(const std::string& key, double fallback);
+  /// A whole number >= 0.
+  long integer(const std::string& key, long fallback);
+  std::string string(const std::string& key);
+  std::string string(const std::string& key, const std::string& fallback);
+  bool boolean(const std::string& key, bool fallback);
+  /// A sequence of finite numbers; `size` > 0 demands exactly that many.
+  std::vector<double> numbers(const std::string& key, size_t size = 0);
+  /// The raw child node (marks the key as used).
+  YAML::Node child(const std::string& key);
+
+  /// Throws naming the first key that was never read.
+  void finish() const;
+
+ private:
+  YAML::Node node_;
+  std::string context_;
+  std::set<std::string> used_;
+};
+
+/// Reads a scalar node as a finite double; `where` names it in the error.
+double yamlNumber(const YAML::Node& node, const std::string& where);
+
+}  // namespace flsim

@@ -1,0 +1,100 @@
+// `flsim bench`: speed figures as ratios against a baseline measured in the same run.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "flsim/scene/ray_scene.h"
+#include "flsim/sonar/renderer.h"
+#include "flsim/sonar/sonar_config_yaml.h"
+#include "flsim/util/error.h"
+#include "flsim/util/staged_output.h"
+
+namespace flsim::cli {
+namespace {
+
+struct BenchArgs {
+  std::string scene{"scenes/plant.yaml"}, sonar, json;
+  int frames{200};
+  int rounds{5};
+};
+
+double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Viewpoints circling the first asset at 6-14 m, at 4 m altitude, facing it.
+std::vector<Isometry3> benchPoses(const Scene& scene, const SonarConfig& config) {
+  Vector3 c(0, 0, scene.seabedZ());
+  if (!scene.assets.empty()) c = scene.assets[0].pose().translation();
+  std::vector<Isometry3> poses;
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * kPi * i / 16, d = 6.0 + 8.0 * (i % 4) / 3.0;
+    Pose3 p;
+    p.x = c.x() - d * std::cos(a);
+    p.y = c.y() - d * std::sin(a);
+    p.z = scene.seabedZ() + 4.0;
+    p.yaw = a;
+    poses.push_back(p.toIsometry() * config.mountPose());
+  }
+  return poses;
+}
+
+void runBench(const BenchArgs& a) {
+  const Scene scene = loadScene(a.scene);
+  const SonarConfig config = a.sonar.empty() ? SonarConfig{} : loadSonarConfig(a.sonar);
+  const RayScene rays(scene);
+  const SonarRenderer renderer(rays, config, scene.description.water, -scene.seabedZ());
+  const auto poses = benchPoses(scene, config);
+  SonarFrame frame;
+  long sink = 0;
+  for (int i = 0; i < 20; ++i) {  // warm-up: page in tables, spin up the thread pool
+    sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
+    renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
+  }
+  std::vector<double> cast_s, render_s;
+  for (int r = 0; r < a.rounds; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < a.frames; ++i) sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
+    auto t1 = std::chrono::steady_clock::now();
+    for (int i = 0; i < a.frames; ++i) renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
+    auto t2 = std::chrono::steady_clock::now();
+    cast_s.push_back(seconds(t0, t1) / a.frames);
+    render_s.push_back(seconds(t1, t2) / a.frames);
+  }
+  const double cast = median(cast_s), full = median(render_s);
+  const double rays_per_frame = double(config.raysPerFrame());
+  nlohmann::json j = {{"scene", a.scene},
+                      {"rays_per_frame", rays_per_frame},
+                      {"bare_raycast_fps", 1.0 / cast},
+                      {"render_fps", 1.0 / full},
+                      {"render_to_raycast_time_ratio", full / cast},
+                      {"mrays_per_s", rays_per_frame / cast * 1e-6},
+                      {"hits_checksum", sink}};
+  std::printf("bare_raycast_fps %.1f  (%.1f Mrays/s)\nrender_fps       %.1f\nratio render/raycast time %.2f\n",
+              1.0 / cast, rays_per_frame / cast * 1e-6, 1.0 / full, full / cast);
+  if (!a.json.empty()) writeFileAtomic(a.json, j.dump(2) + "\n");
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "measure rendering speed against bare ray casting in the same run");
+  cmd->add_option("--scene", a->scene, "scene YAML file");
+  cmd->add_option("--sonar", a->sonar, "sonar YAML file (default: Tritech Gemini 720i)");
+  cmd->add_option("--json", a->json, "write the figures to this JSON file");
+  cmd->add_option("--frames", a->frames, "frames per round")->check(CLI::Range(1, 100000));
+  cmd->add_option("--rounds", a->rounds, "rounds (the median is reported)")->check(CLI::Range(1, 100));
+  cmd->callback([a] { runBench(*a); });
+}
+
+}  // namespace flsim::cli

@@ -1,0 +1,53 @@
+#include "flsim/sonar/fan_remap.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flsim {
+
+FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m)
+    : width_(int(model.width)), height_(int(model.height)), bins_(bins) {
+  const size_t n = size_t(width_) * height_;
+  cell_.assign(n, -1);
+  nearest_.assign(n, -1);
+  wb_.assign(n, 0.0f);
+  wk_.assign(n, 0.0f);
+  db_.assign(n, 0);
+  dk_.assign(n, 0);
+  const int beams = int(bearings.size());
+  for (int v = 0; v < height_; ++v)
+    for (int u = 0; u < width_; ++u) {
+      const Spherical s = pixelToPolar(model, Vector2(u + 0.5, v + 0.5));
+      if (!inFan(model, s.range, s.azimuth)) continue;
+      const size_t p = size_t(v) * width_ + u;
+      // Fractional beam index between the two bracketing beam centres (clamped at the edges).
+      const auto it = std::upper_bound(bearings.begin(), bearings.end(), s.azimuth);
+      int b0 = int(it - bearings.begin()) - 1;
+      double fb = 0.0;
+      if (b0 < 0) {
+        b0 = 0;
+      } else if (b0 >= beams - 1) {
+        b0 = beams - 1;
+      } else {
+        fb = (s.azimuth - bearings[size_t(b0)]) / (bearings[size_t(b0) + 1] - bearings[size_t(b0)]);
+      }
+      // Bin k is centred on (k + 0.5) bin_m.
+      const double fk_all = std::clamp(s.range / bin_m - 0.5, 0.0, double(bins - 1));
+      const int k0 = std::min(int(fk_all), bins - 1);
+      const double fk = fk_all - k0;
+      cell_[p] = b0 * bins + k0;
+      db_[p] = b0 + 1 < beams ? bins : 0;
+      dk_[p] = k0 + 1 < bins ? 1 : 0;
+      wb_[p] = float(fb);
+      wk_[p] = float(fk);
+      const int bn = std::min(beams - 1, b0 + (fb >= 0.5 ? 1 : 0));
+      const int kn = std::min(bins - 1, std::max(0, int(std::floor(s.range / bin_m))));
+      nearest_[p] = bn * bins + kn;
+    }
+}
+
+size_t FanRemap::coveredPixels() const {
+  return size_t(std::count_if(cell_.begin(), cell_.end(), [](int32_t c) { return c >= 0; }));
+}
+
+}  // namespace flsim

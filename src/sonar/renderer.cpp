@@ -1,0 +1,359 @@
+#include "flsim/sonar/renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "flsim/util/hash.h"
+
+namespace flsim {
+namespace {
+
+constexpr int kPacket = 16;
+
+// One-way intensity pattern of a uniform line aperture whose -3 dB full width is `width`.
+double aperturePattern(double angle, double width) {
+  const double x = 0.44295 * angle / (width / 2);  // sinc^2(0.443) = 0.5
+  if (std::abs(x) < 1e-9) return 1.0;
+  const double s = std::sin(kPi * x) / (kPi * x);
+  return s * s;
+}
+
+}  // namespace
+
+float fastLog2(float x) {
+  uint32_t i;
+  std::memcpy(&i, &x, sizeof i);
+  const float e = float(int((i >> 23) & 0xff) - 127);
+  i = (i & 0x007fffffu) | 0x3f800000u;  // mantissa in [1, 2)
+  float m;
+  std::memcpy(&m, &i, sizeof m);
+  // Minimax polynomial for log2 on [1, 2), |error| < 1e-4.
+  const float p = -1.7417939f + (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m;
+  return e + p;
+}
+
+SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water,
+                             double depth_m)
+    : scene_(scene), config_(config) {
+  config_.validate();
+  projection_ = ProjectionModel(config_);
+  bearings_ = config_.bearings();
+  bins_ = config_.numRangeBins();
+  const int B = config_.num_beams, E = config_.elevation_rays, S = config_.subbeam_rays;
+  rays_per_beam_ = E * S;
+  absorption_db_per_m_ = water.absorptionDbPerM(config_.frequency_hz, depth_m);
+
+  // Ray table. Sub-beam rays tile the beam's azimuth extent; elevation rays tile the aperture.
+  const size_t n = size_t(B) * rays_per_beam_;
+  for (auto* v : {&dir_x_, &dir_y_, &dir_z_, &ray_weight_, &el_x_, &el_y_, &el_z_, &az_x_, &az_y_}) v->resize(n);
+  beam_dtheta_.resize(size_t(B));
+  const double ap = config_.vertical_aperture_rad;
+  dphi_ = float(ap / E);
+  for (int b = 0; b < B; ++b) {
+    double width;
+    if (B == 1) width = config_.horizontal_fov_rad;
+    else if (b == 0) width = bearings_[1] - bearings_[0];
+    else if (b == B - 1) width = bearings_[size_t(B) - 1] - bearings_[size_t(B) - 2];
+    else width = 0.5 * (bearings_[size_t(b) + 1] - bearings_[size_t(b) - 1]);
+    beam_dtheta_[size_t(b)] = float(width / S);
+    for (int s = 0; s < S; ++s) {
+      const double theta = bearings_[size_t(b)] + ((s + 0.5) / S - 0.5) * width;
+      for (int k = 0; k < E; ++k) {
+        const double phi = -ap / 2 + (k + 0.5) * ap / E;
+        const size_t i = size_t(b) * rays_per_beam_ + size_t(s) * E + k;
+        dir_x_[i] = float(std::cos(phi) * std::cos(theta));
+        dir_y_[i] = float(std::cos(phi) * std::sin(theta));
+        dir_z_[i] = float(std::sin(phi));
+        el_x_[i] = float(-std::sin(phi) * std::cos(theta));
+        el_y_[i] = float(-std::sin(phi) * std::sin(theta));
+        el_z_[i] = float(std::cos(phi));
+        az_x_[i] = float(-std::sin(theta));
+        az_y_[i] = float(std::cos(theta));
+        const double one_way = config_.imaging.elevation_pattern ? aperturePattern(phi, ap) : 1.0;
+        // Normalised so the result does not depend on the number of rays: 64 rays of weight 1.
+        ray_weight_[i] = float(one_way * one_way * 64.0 / (E * S));
+      }
+    }
+  }
+
+  const SonarImaging& im = config_.imaging;
+  const double res = config_.range_resolution_m;
+  loss_.resize(size_t(bins_));
+  tvg_.resize(size_t(bins_));
+  for (int k = 0; k < bins_; ++k) {
+    const double R = std::max(0.1, (k + 0.5) * res);
+    const double absorption = std::pow(10.0, -2.0 * absorption_db_per_m_ * R / 10.0);
+    loss_[size_t(k)] = float(im.spreading_loss ? absorption / (R * R) : 1.0);
+    tvg_[size_t(k)] = float(im.tvg ? std::pow(R, im.tvg_spreading_exponent) / absorption : 1.0);
+  }
+
+  // Azimuth kernel: Gaussian main lobe (two-way -3 dB width = beamwidth), energy preserving.
+  const double mean_spacing = B > 1 ? (bearings_.back() - bearings_.front()) / (B - 1) : config_.horizontal_fov_rad;
+  if (im.azimuth_leakage) {
+    const double sigma = im.azimuth_beamwidth_rad / 2.35482 / mean_spacing;
+    const int K = std::max(1, int(std::ceil(3.0 * sigma)));
+    kernel_.resize(size_t(2 * K + 1));
+    double sum = 0.0;
+    for (int d = -K; d <= K; ++d) sum += kernel_[size_t(d + K)] = float(std::exp(-0.5 * d * d / (sigma * sigma)));
+    for (auto& w : kernel_) w = float(w / sum);
+    sidelobe_floor_ = float(std::pow(10.0, im.sidelobe_db / 10.0) * kernel_[size_t(K)]);
+  } else {
+    kernel_ = {1.0f};
+  }
+
+  compress_lut_.resize(4096);
+  for (size_t i = 0; i < compress_lut_.size(); ++i)
+    compress_lut_[i] = uint8_t(std::lround(255.0 * std::pow(double(i) / 4095.0, im.gamma)));
+
+  remap_ = FanRemap(projection_, bearings_, bins_, res);
+}
+
+template <typename HitFn>
+void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, HitFn&& on_hit) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const float tfar = float(config_.max_range_m);
+  const size_t base = size_t(beam) * rays_per_beam_;
+  RTCRayHit16 rh;
+  alignas(64) int valid[kPacket];
+  alignas(64) float dx[kPacket], dy[kPacket], dz[kPacket];
+  for (int r0 = 0; r0 < rays_per_beam_; r0 += kPacket) {
+    const int count = std::min(kPacket, rays_per_beam_ - r0);
+    for (int l = 0; l < kPacket; ++l) {
+      const bool on = l < count;
+      valid[l] = on ? -1 : 0;
+      const size_t i = base + size_t(on ? r0 + l : r0);
+      const float sx = dir_x_[i], sy = dir_y_[i], sz = dir_z_[i];
+      dx[l] = R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz;
+      dy[l] = R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz;
+      dz[l] = R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz;
+      rh.ray.org_x[l] = o.x();
+      rh.ray.org_y[l] = o.y();
+      rh.ray.org_z[l] = o.z();
+      rh.ray.dir_x[l] = dx[l];
+      rh.ray.dir_y[l] = dy[l];
+      rh.ray.dir_z[l] = dz[l];
+      rh.ray.tnear[l] = 0.0f;
+      rh.ray.tfar[l] = tfar;
+      rh.ray.time[l] = 0.0f;
+      rh.ray.mask[l] = 0xffffffffu;
+      rh.ray.id[l] = unsigned(l);
+      rh.ray.flags[l] = 0;
+      rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene_.handle(), &ctx, &rh);
+    for (int l = 0; l < count; ++l) {
+      if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+      on_hit(r0 + l, rh.ray.tfar[l], rh.hit.geomID[l], rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l], dx[l], dy[l],
+             dz[l]);
+    }
+  }
+}
+
+long SonarRenderer::castOnly(const Isometry3& X_MS) const {
+  const Eigen::Matrix3f R = X_MS.linear().cast<float>();
+  const Eigen::Vector3f o = X_MS.translation().cast<float>();
+  std::vector<long> hits(size_t(config_.num_beams), 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, config_.num_beams, 4), [&](const tbb::blocked_range<int>& r) {
+    for (int b = r.begin(); b != r.end(); ++b) {
+      long h = 0;
+      castBeam(b, R, o, [&](int, float, unsigned, float, float, float, float, float, float) { ++h; });
+      hits[size_t(b)] = h;
+    }
+  });
+  long total = 0;
+  for (long h : hits) total += h;
+  return total;
+}
+
+void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, uint64_t seed,
+                             uint64_t frame_index, SonarFrame& f) const {
+  const size_t row = size_t(beam) * bins_;
+  float* echo = &f.echo[row];
+  float* peak = &f.peak[row];
+  uint16_t* inst = &f.polar_instance[row];
+  float* range = &f.polar_range[row];
+  std::fill(echo, echo + bins_, 0.0f);
+  std::fill(peak, peak + bins_, 0.0f);
+  std::fill(inst, inst + bins_, uint16_t(0));
+  std::fill(range, range + bins_, 0.0f);
+
+  const SonarImaging& im = config_.imaging;
+  const float inv_res = float(1.0 / config_.range_resolution_m);
+  const float rmin = float(config_.min_range_m), rmax = float(config_.max_range_m);
+  const float dtheta = beam_dtheta_[size_t(beam)];
+  const float max_fp_bins = float(im.max_footprint_m) * inv_res;
+  const float inv_cell = float(1.0 / im.speckle_cell_m);
+  const SeabedTexture& texture = scene_.seabedTexture();
+  const size_t base = size_t(beam) * rays_per_beam_;
+  const float fbins = float(bins_);
+
+  castBeam(beam, R, o, [&](int r, float t, unsigned geom, float nx, float ny, float nz, float dx, float dy, float dz) {
+    if (t < rmin || t >= rmax) return;
+    const SurfaceInfo& surf = scene_.surface(geom);
+    float inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
+    nx *= inv, ny *= inv, nz *= inv;
+    const float px = o.x() + t * dx, py = o.y() + t * dy, pz = o.z() + t * dz;
+    if (surf.textured) {
+      float sx, sy;
+      texture.slope(px, py, sx, sy);
+      const float sgn = nz >= 0.0f ? 1.0f : -1.0f;
+      nx -= sgn * sx, ny -= sgn * sy;
+      inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
+      nx *= inv, ny *= inv, nz *= inv;
+    }
+    float cos_i = std::abs(nx * dx + ny * dy + nz * dz);
+    cos_i = std::max(cos_i, 1e-3f);
+    float e = surf.reflectivity * ray_weight_[base + size_t(r)];
+    if (im.incidence) {
+      float term = (1.0f - surf.specular) * cos_i;
+      if (surf.specular > 0.0f) {
+        const float tan2 = (1.0f - cos_i * cos_i) / (cos_i * cos_i);
+        term += surf.specular * std::exp(-tan2 * surf.inv_two_s2);
+      }
+      e *= term;
+    }
+    const float fr = t * inv_res;  // continuous bin coordinate: bin k spans [k, k + 1)
+    e *= loss_[size_t(std::min(int(fr), bins_ - 1))];
+
+    // Range extent of the ray's footprint: dR = R (dphi |n.e_phi| + dtheta cos(phi) |n.e_theta|) / cos(i).
+    float width = 1.0f;
+    if (im.footprint_spreading) {
+      const size_t i = base + size_t(r);
+      const float ex = R(0, 0) * el_x_[i] + R(0, 1) * el_y_[i] + R(0, 2) * el_z_[i];
+      const float ey = R(1, 0) * el_x_[i] + R(1, 1) * el_y_[i] + R(1, 2) * el_z_[i];
+      const float ez = R(2, 0) * el_x_[i] + R(2, 1) * el_y_[i] + R(2, 2) * el_z_[i];
+      const float ax = R(0, 0) * az_x_[i] + R(0, 1) * az_y_[i];
+      const float ay = R(1, 0) * az_x_[i] + R(1, 1) * az_y_[i];
+      const float az = R(2, 0) * az_x_[i] + R(2, 1) * az_y_[i];
+      const float cos_phi = el_z_[i];
+      const float dR = t * (dphi_ * std::abs(nx * ex + ny * ey + nz * ez) +
+                            dtheta * cos_phi * std::abs(nx * ax + ny * ay + nz * az)) / cos_i;
+      width = std::clamp(dR * inv_res, 1.0f, max_fp_bins);
+    }
+    const float lo = std::max(0.0f, fr - 0.5f * width), hi = std::min(fbins, fr + 0.5f * width);
+    if (hi <= lo) return;
+    const float density = e / width;
+
+    uint64_t key = 0;
+    if (im.speckle != SpeckleModel::kOff) {
+      key = im.speckle_mode == SpeckleMode::kScatterer
+                ? hashKeys(seed, geom, hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
+                                                uint64_t(int64_t(std::floor(py * inv_cell))),
+                                                uint64_t(int64_t(std::floor(pz * inv_cell)))))
+                : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r));
+    }
+    const int k_end = std::min(bins_, int(std::ceil(hi)));
+    for (int k = int(lo); k < k_end; ++k) {
+      const float overlap = std::min(hi, float(k + 1)) - std::max(lo, float(k));
+      if (overlap <= 0.0f) continue;
+      const float c = density * overlap;
+      float sp = 1.0f;
+      if (im.speckle == SpeckleModel::kExponential) sp = exponentialFromHash(hashKeys(key, uint64_t(k)));
+      else if (im.speckle == SpeckleModel::kRayleigh)
+        sp = std::sqrt(-1.2732395f * std::log(uniformFromHash(hashKeys(key, uint64_t(k)))));
+      echo[k] += c * sp;
+      if (c > peak[k]) {
+        peak[k] = c;
+        inst[k] = surf.instance_id;
+        range[k] = t;
+      }
+    }
+  });
+}
+
+void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t frame_index, SonarFrame& f) const {
+  const SonarImaging& im = config_.imaging;
+  const int B = config_.num_beams, K = int(kernel_.size() / 2), S = im.sidelobe_beams;
+  const float noise_mean = im.noise ? float(std::pow(10.0, im.noise_db / 10.0)) : 0.0f;
+  const float inv_dyn = float(1.0 / im.dynamic_range_db);
+  const float offset = float(im.gain_db + im.dynamic_range_db);
+  const int k_min = std::min(bins_, int(std::ceil(config_.min_range_m / config_.range_resolution_m - 0.5)));
+  std::vector<float> acc(static_cast<size_t>(bins_));
+  for (int b = b0; b < b1; ++b) {
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (int d = -K; d <= K; ++d) {
+      const int bb = b + d;
+      if (bb < 0 || bb >= B) continue;
+      const float w = kernel_[size_t(d + K)];
+      const float* src = &f.echo[size_t(bb) * bins_];
+      for (int k = 0; k < bins_; ++k) acc[size_t(k)] += w * src[k];
+    }
+    if (im.azimuth_leakage && S > 0) {
+      const float* hi = &f.prefix[size_t(std::min(B, b + S + 1)) * bins_];
+      const float* lo = &f.prefix[size_t(std::max(0, b - S)) * bins_];
+      for (int k = 0; k < bins_; ++k) acc[size_t(k)] += sidelobe_floor_ * (hi[k] - lo[k]);
+    }
+    const size_t row = size_t(b) * bins_;
+    for (int k = 0; k < bins_; ++k) {
+      float I = acc[size_t(k)];
+      if (noise_mean > 0.0f) I += noise_mean * exponentialFromHash(hashKeys(seed ^ 0x6e6f697365ULL, frame_index, uint64_t(b), uint64_t(k)));
+      I *= tvg_[size_t(k)];
+      if (k < k_min) I = 0.0f;
+      f.polar[row + k] = I;
+      const float db = 3.0103f * fastLog2(std::max(I, 1e-30f));
+      const float x = std::clamp((db + offset) * inv_dyn, 0.0f, 1.0f);
+      f.polar_u8[row + k] = compress_lut_[size_t(x * 4095.0f)];
+    }
+  }
+}
+
+void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& f) const {
+  const int B = config_.num_beams;
+  f.resize(B, bins_, int(projection_.width), int(projection_.height));
+  const Eigen::Matrix3f R = X_MS.linear().cast<float>();
+  const Eigen::Vector3f o = X_MS.translation().cast<float>();
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, B, 4), [&](const tbb::blocked_range<int>& r) {
+    for (int b = r.begin(); b != r.end(); ++b) formBeam(b, R, o, seed, frame_index, f);
+  });
+  if (config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0) {
+    // Beam-wise prefix sums (per bin) for the side-lobe floor; split over bins.
+    tbb::parallel_for(tbb::blocked_range<int>(0, bins_, 64), [&](const tbb::blocked_range<int>& r) {
+      for (int k = r.begin(); k != r.end(); ++k) f.prefix[size_t(k)] = 0.0f;
+      for (int b = 0; b < B; ++b) {
+        const float* src = &f.echo[size_t(b) * bins_];
+        const float* prev = &f.prefix[size_t(b) * bins_];
+        float* dst = &f.prefix[size_t(b + 1) * bins_];
+        for (int k = r.begin(); k != r.end(); ++k) dst[k] = prev[k] + src[k];
+      }
+    });
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, B, 16), [&](const tbb::blocked_range<int>& r) {
+    leakAndCompress(r.begin(), r.end(), seed, frame_index, f);
+  });
+  tbb::parallel_for(tbb::blocked_range<int>(0, f.height, 16), [&](const tbb::blocked_range<int>& r) {
+    remap_.bilinear(f.polar_u8.data(), f.fan.data(), r.begin(), r.end());
+    remap_.nearest(f.polar_instance.data(), f.fan_instance.data(), r.begin(), r.end());
+    remap_.nearest(f.polar_range.data(), f.fan_range.data(), r.begin(), r.end());
+  });
+}
+
+void SonarRenderer::formFanIntensity(SonarFrame& f) const {
+  f.fan_intensity.resize(size_t(f.width) * f.height);
+  remap_.bilinear(f.polar.data(), f.fan_intensity.data(), 0, f.height);
+}
+
+void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
+  if (beams == n_beams && bins == n_bins && width == w && height == h && !polar.empty()) return;
+  beams = n_beams, bins = n_bins, width = w, height = h;
+  const size_t np = size_t(beams) * bins, nf = size_t(w) * h;
+  polar.assign(np, 0.0f);
+  polar_u8.assign(np, 0);
+  polar_instance.assign(np, 0);
+  polar_range.assign(np, 0.0f);
+  echo.assign(np, 0.0f);
+  peak.assign(np, 0.0f);
+  prefix.assign(size_t(beams + 1) * bins, 0.0f);
+  fan.assign(nf, 0);
+  fan_instance.assign(nf, 0);
+  fan_range.assign(nf, 0.0f);
+}
+
+}  // namespace flsim

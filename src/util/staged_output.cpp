@@ -1,0 +1,118 @@
+#include "flsim/util/staged_output.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "flsim/util/error.h"
+
+namespace fs = std::filesystem;
+
+namespace flsim {
+namespace {
+
+std::string systemError(const std::error_code& ec) { return ec.message(); }
+
+}  // namespace
+
+StagedOutput::StagedOutput(fs::path out_dir) : out_dir_(std::move(out_dir)) {
+  if (out_dir_.empty()) throw Error("output directory: empty path");
+  out_dir_ = fs::absolute(out_dir_).lexically_normal();
+  if (out_dir_.has_filename() == false) out_dir_ = out_dir_.parent_path();
+  std::error_code ec;
+  if (fs::exists(out_dir_, ec) && !fs::is_directory(out_dir_, ec))
+    throw Error(out_dir_.string() + ": output path exists and is not a directory");
+
+  // Create missing parents, remembering them so a failed run can take them away again.
+  std::vector<fs::path> missing;
+  for (fs::path p = out_dir_.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.root_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (!fs::create_directory(*it, ec) && ec) {
+      rollback();
+      throw Error(out_dir_.string() + ": cannot create output directory: " + systemError(ec));
+    }
+    created_parents_.push_back(*it);
+  }
+
+  const std::string tag = ".flsim-staging-" + std::to_string(::getpid());
+  staging_ = fs::is_directory(out_dir_, ec) ? out_dir_ / tag
+                                             : out_dir_.parent_path() / ("." + out_dir_.filename().string() + tag);
+  fs::remove_all(staging_, ec);
+  if (!fs::create_directories(staging_, ec)) {
+    const std::string why = ec ? systemError(ec) : "unknown error";
+    rollback();
+    throw Error(out_dir_.string() + ": cannot write output directory: " + why);
+  }
+  if (::access(staging_.c_str(), W_OK) != 0) {
+    const std::string why = std::strerror(errno);
+    rollback();
+    throw Error(out_dir_.string() + ": output directory is not writable: " + why);
+  }
+}
+
+StagedOutput::~StagedOutput() {
+  if (!committed_) rollback();
+}
+
+fs::path StagedOutput::path(const std::string& name) const {
+  const fs::path p = staging_ / name;
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  return p;
+}
+
+void StagedOutput::commit() {
+  std::error_code ec;
+  if (!fs::exists(out_dir_, ec)) {
+    fs::rename(staging_, out_dir_, ec);
+    if (ec) throw Error(out_dir_.string() + ": cannot move output into place: " + systemError(ec));
+  } else {
+    for (auto it = fs::recursive_directory_iterator(staging_); it != fs::recursive_directory_iterator(); ++it) {
+      const fs::path rel = fs::relative(it->path(), staging_);
+      const fs::path dst = out_dir_ / rel;
+      if (it->is_directory()) {
+        fs::create_directories(dst, ec);
+      } else {
+        fs::rename(it->path(), dst, ec);
+        if (ec) throw Error(dst.string() + ": cannot move output into place: " + systemError(ec));
+      }
+    }
+    fs::remove_all(staging_, ec);
+  }
+  committed_ = true;
+}
+
+void StagedOutput::rollback() noexcept {
+  std::error_code ec;
+  if (!staging_.empty()) fs::remove_all(staging_, ec);
+  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) fs::remove(*it, ec);
+  created_parents_.clear();
+}
+
+void writeFileAtomic(const fs::path& path, const std::string& bytes) {
+  const fs::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error(path.string() + ": cannot open for writing: " + std::strerror(errno));
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    f.flush();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(path.string() + ": write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(path.string() + ": cannot rename temporary file: " + ec.message());
+  }
+}
+
+}  // namespace flsim

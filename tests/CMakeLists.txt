@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(flsim_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main flsim_warnings)
+  target_compile_definitions(${name} PRIVATE FLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FLSIM_BINARY="$<TARGET_FILE:flsim>")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+flsim_test(geometry_test SOURCES geometry/pose_test.cpp DEPS flsim_geometry)
+flsim_test(util_test SOURCES util/yaml_reader_test.cpp util/staged_output_test.cpp util/npy_test.cpp
+           DEPS flsim_util)
+flsim_test(scene_test SOURCES scene/mesh_test.cpp scene/scene_loader_test.cpp scene/ray_scene_test.cpp
+           DEPS flsim_scene)
+flsim_test(sonar_test SOURCES sonar/projection_test.cpp sonar/sonar_config_test.cpp sonar/renderer_test.cpp
+           DEPS flsim_sonar)
+flsim_test(cli_test SOURCES cli/cli_test.cpp DEPS flsim_util nlohmann_json::nlohmann_json)
+add_dependencies(cli_test flsim)
