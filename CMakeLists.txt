@@ -13,6 +13,18 @@ option(FLSIM_WERROR "Treat warnings as errors" OFF)
 option(FLSIM_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
 option(FLSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLSIM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+# The per-bin loops of image formation vectorise well; flsim is built on the machine that runs it.
+option(FLSIM_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
+include(CheckCXXCompilerFlag)
+# Value-preserving: no errno from math functions and no FP traps, which lets GCC if-convert and
+# vectorise the per-bin loops. (No -ffast-math: results must stay IEEE and reproducible.)
+add_compile_options(-fno-math-errno -fno-trapping-math)
+if(FLSIM_NATIVE_ARCH)
+  check_cxx_compiler_flag(-march=native FLSIM_HAS_MARCH_NATIVE)
+  if(FLSIM_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 add_library(flsim_warnings INTERFACE)
 target_compile_options(flsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

@@ -34,45 +34,54 @@ void addOctave(std::vector<double>& h, int period, double amplitude, uint64_t se
 }  // namespace
 
 SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
-  if (spec.ripple_wavelength_m > 0.0) {
-    ripple_k_ = static_cast<float>(2.0 * kPi / spec.ripple_wavelength_m);
-    ripple_cos_ = static_cast<float>(std::cos(spec.ripple_direction_rad));
-    ripple_sin_ = static_cast<float>(std::sin(spec.ripple_direction_rad));
-    ripple_slope_ = static_cast<float>(spec.ripple_slope);
-  }
-  if (spec.roughness <= 0.0) return;
-
-  // Fractal relief: features from ~25 m patches down to ~0.2 m grains, amplitude ~ size^0.8,
-  // so large patches dominate the height but small grains still tilt the normal.
   const int n = kSize;
-  std::vector<double> h(size_t(n) * n, 0.0);
-  int octave = 0;
-  for (int period = 2; period <= 256; period *= 2, ++octave)
-    addOctave(h, period, std::pow(double(n) / period, 0.8), hashKeys(spec.texture_seed, uint64_t(octave)));
+  const bool ripples = spec.ripple_wavelength_m > 0.0 && spec.ripple_slope > 0.0;
+  if (spec.roughness <= 0.0 && !ripples) return;
+  sx_.assign(size_t(n) * n, 0.0f);
+  sy_.assign(size_t(n) * n, 0.0f);
 
-  sx_.resize(h.size());
-  sy_.resize(h.size());
-  double sum2 = 0.0;
-  std::vector<double> gx(h.size()), gy(h.size());
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const size_t i = size_t(y) * n + x;
-      gx[i] = 0.5 * (h[size_t(y) * n + ((x + 1) % n)] - h[size_t(y) * n + ((x + n - 1) % n)]);
-      gy[i] = 0.5 * (h[size_t((y + 1) % n) * n + x] - h[size_t((y + n - 1) % n) * n + x]);
-      sum2 += gx[i] * gx[i] + gy[i] * gy[i];
+  if (spec.roughness > 0.0) {
+    // Fractal relief: features from ~25 m patches down to ~0.2 m grains, amplitude ~ size^0.8,
+    // so large patches dominate the height but small grains still tilt the normal.
+    std::vector<double> h(size_t(n) * n, 0.0);
+    int octave = 0;
+    for (int period = 2; period <= 256; period *= 2, ++octave)
+      addOctave(h, period, std::pow(double(n) / period, 0.8), hashKeys(spec.texture_seed, uint64_t(octave)));
+    std::vector<double> gx(h.size()), gy(h.size());
+    double sum2 = 0.0;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const size_t i = size_t(y) * n + x;
+        gx[i] = 0.5 * (h[size_t(y) * n + ((x + 1) % n)] - h[size_t(y) * n + ((x + n - 1) % n)]);
+        gy[i] = 0.5 * (h[size_t((y + 1) % n) * n + x] - h[size_t((y + n - 1) % n) * n + x]);
+        sum2 += gx[i] * gx[i] + gy[i] * gy[i];
+      }
+    const double scale = spec.roughness / std::sqrt(sum2 / double(h.size()));
+    for (size_t i = 0; i < h.size(); ++i) {
+      sx_[i] = static_cast<float>(gx[i] * scale);
+      sy_[i] = static_cast<float>(gy[i] * scale);
     }
-  const double scale = spec.roughness / std::sqrt(sum2 / double(h.size()));
-  for (size_t i = 0; i < h.size(); ++i) {
-    sx_[i] = static_cast<float>(gx[i] * scale);
-    sy_[i] = static_cast<float>(gy[i] * scale);
+    noise_rms_ = spec.roughness;
+  }
+
+  if (ripples) {
+    // h = A sin(kx x + ky y) with |k| A = ripple_slope; (kx, ky) rounded to whole waves per period.
+    const double period = n * kCellM;
+    const double waves = period / spec.ripple_wavelength_m;
+    const double nx = std::round(waves * std::cos(spec.ripple_direction_rad));
+    const double ny = std::round(waves * std::sin(spec.ripple_direction_rad));
+    const double kx = 2.0 * kPi * nx / period, ky = 2.0 * kPi * ny / period;
+    const double k = std::hypot(kx, ky);
+    if (k > 0.0) {
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const double c = spec.ripple_slope * std::cos(kx * x * kCellM + ky * y * kCellM);
+          sx_[size_t(y) * n + x] += static_cast<float>(c * kx / k);
+          sy_[size_t(y) * n + x] += static_cast<float>(c * ky / k);
+        }
+    }
   }
 }
 
-double SeabedTexture::rmsSlope() const {
-  if (sx_.empty()) return 0.0;
-  double s = 0.0;
-  for (size_t i = 0; i < sx_.size(); ++i) s += double(sx_[i]) * sx_[i] + double(sy_[i]) * sy_[i];
-  return std::sqrt(s / double(sx_.size()));
-}
 
 }  // namespace flsim

@@ -14,6 +14,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   wk_.assign(n, 0.0f);
   db_.assign(n, 0);
   dk_.assign(n, 0);
+  packed_.assign(n, 0);
   const int beams = int(bearings.size());
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) {
@@ -43,7 +44,39 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       const int bn = std::min(beams - 1, b0 + (fb >= 0.5 ? 1 : 0));
       const int kn = std::min(bins - 1, std::max(0, int(std::floor(s.range / bin_m))));
       nearest_[p] = bn * bins + kn;
+      packed_[p] = uint32_t(std::lround(fb * 255.0)) | uint32_t(std::lround(fk * 255.0)) << 8 |
+                   uint32_t(db_[p] != 0) << 16 | uint32_t(dk_[p] != 0) << 17 | uint32_t(bn != b0) << 18 |
+                   uint32_t(kn != k0) << 19;
     }
+}
+
+void FanRemap::gather(const uint8_t* __restrict pu8, const uint16_t* __restrict pid,
+                      const float* __restrict prange, uint8_t* __restrict fu8, uint16_t* __restrict fid,
+                      float* __restrict frange, int row_begin, int row_end) const {
+  const int32_t bins = bins_;
+  for (int v = row_begin; v < row_end; ++v) {
+    const size_t row = size_t(v) * width_;
+    for (int u = 0; u < width_; ++u) {
+      const size_t p = row + u;
+      const int32_t c = cell_[p];
+      if (c < 0) {
+        fu8[p] = 0;
+        fid[p] = 0;
+        frange[p] = 0.0f;
+        continue;
+      }
+      const uint32_t q = packed_[p];
+      const int32_t wb = int32_t(q & 0xffU), wk = int32_t((q >> 8) & 0xffU);
+      const int32_t db = (q & (1U << 16)) ? bins : 0, dk = (q & (1U << 17)) ? 1 : 0;
+      // Fixed-point bilinear: weights in 1/255, rounded.
+      const int32_t top = int32_t(pu8[c]) * (255 - wk) + int32_t(pu8[c + dk]) * wk;
+      const int32_t bot = int32_t(pu8[c + db]) * (255 - wk) + int32_t(pu8[c + db + dk]) * wk;
+      fu8[p] = uint8_t((top * (255 - wb) + bot * wb + 32512) / 65025);
+      const int32_t n = c + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
+      fid[p] = pid[n];
+      frange[p] = prange[n];
+    }
+  }
 }
 
 size_t FanRemap::coveredPixels() const {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "flsim/util/fast_math.h"
 #include "flsim/util/hash.h"
 
 namespace flsim {
@@ -23,18 +24,6 @@ double aperturePattern(double angle, double width) {
 }
 
 }  // namespace
-
-float fastLog2(float x) {
-  uint32_t i;
-  std::memcpy(&i, &x, sizeof i);
-  const float e = float(int((i >> 23) & 0xff) - 127);
-  i = (i & 0x007fffffu) | 0x3f800000u;  // mantissa in [1, 2)
-  float m;
-  std::memcpy(&m, &i, sizeof m);
-  // Minimax polynomial for log2 on [1, 2), |error| < 1e-4.
-  const float p = -1.7417939f + (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m;
-  return e + p;
-}
 
 SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water,
                              double depth_m)
@@ -89,6 +78,7 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
     const double absorption = std::pow(10.0, -2.0 * absorption_db_per_m_ * R / 10.0);
     loss_[size_t(k)] = float(im.spreading_loss ? absorption / (R * R) : 1.0);
     tvg_[size_t(k)] = float(im.tvg ? std::pow(R, im.tvg_spreading_exponent) / absorption : 1.0);
+    if ((k + 0.5) * res < config_.min_range_m) tvg_[size_t(k)] = 0.0f;  // blanked, as the sensor does
   }
 
   // Azimuth kernel: Gaussian main lobe (two-way -3 dB width = beamwidth), energy preserving.
@@ -176,9 +166,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
                              uint64_t frame_index, SonarFrame& f) const {
   const size_t row = size_t(beam) * bins_;
   float* echo = &f.echo[row];
-  float* peak = &f.peak[row];
+  float* peak = &f.polar[row];  // scratch: polar is only formed after every beam is cast
   uint16_t* inst = &f.polar_instance[row];
   float* range = &f.polar_range[row];
+  uint32_t* keys = &f.speckle_key[row];
   std::fill(echo, echo + bins_, 0.0f);
   std::fill(peak, peak + bins_, 0.0f);
   std::fill(inst, inst + bins_, uint16_t(0));
@@ -241,31 +232,39 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     if (hi <= lo) return;
     const float density = e / width;
 
-    uint64_t key = 0;
+    // The scatterer key: a hash of the map-frame cell the ray hit (static scene -> static
+    // speckle), or of the frame and ray in per-frame mode.
+    uint32_t key = 0;
     if (im.speckle != SpeckleModel::kOff) {
-      key = im.speckle_mode == SpeckleMode::kScatterer
-                ? hashKeys(seed, geom, hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
-                                                uint64_t(int64_t(std::floor(py * inv_cell))),
-                                                uint64_t(int64_t(std::floor(pz * inv_cell)))))
-                : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r));
+      key = uint32_t(im.speckle_mode == SpeckleMode::kScatterer
+                         ? hashKeys(seed, geom, hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
+                                                         uint64_t(int64_t(std::floor(py * inv_cell))),
+                                                         uint64_t(int64_t(std::floor(pz * inv_cell)))))
+                         : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r)));
     }
-    const int k_end = std::min(bins_, int(std::ceil(hi)));
-    for (int k = int(lo); k < k_end; ++k) {
+    const int k_lo = int(lo), k_end = std::min(bins_, int(std::ceil(hi)));
+    for (int k = k_lo; k < k_end; ++k) {
       const float overlap = std::min(hi, float(k + 1)) - std::max(lo, float(k));
-      if (overlap <= 0.0f) continue;
       const float c = density * overlap;
-      float sp = 1.0f;
-      if (im.speckle == SpeckleModel::kExponential) sp = exponentialFromHash(hashKeys(key, uint64_t(k)));
-      else if (im.speckle == SpeckleModel::kRayleigh)
-        sp = std::sqrt(-1.2732395f * std::log(uniformFromHash(hashKeys(key, uint64_t(k)))));
-      echo[k] += c * sp;
+      echo[k] += c;
       if (c > peak[k]) {
         peak[k] = c;
         inst[k] = surf.instance_id;
         range[k] = t;
+        keys[k] = key;
       }
     }
   });
+
+  // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
+  // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
+  // scene and decorrelate as the scatterers in them change).
+  if (im.speckle == SpeckleModel::kExponential) {
+    for (int k = 0; k < bins_; ++k) echo[k] *= exponentialFromBits(streamBits(keys[k], uint32_t(k)));
+  } else if (im.speckle == SpeckleModel::kRayleigh) {  // unit-mean Rayleigh: sqrt(4/pi Exp(1))
+    for (int k = 0; k < bins_; ++k)
+      echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
+  }
 }
 
 void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t frame_index, SonarFrame& f) const {
@@ -274,32 +273,51 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   const float noise_mean = im.noise ? float(std::pow(10.0, im.noise_db / 10.0)) : 0.0f;
   const float inv_dyn = float(1.0 / im.dynamic_range_db);
   const float offset = float(im.gain_db + im.dynamic_range_db);
-  const int k_min = std::min(bins_, int(std::ceil(config_.min_range_m / config_.range_resolution_m - 0.5)));
-  std::vector<float> acc(static_cast<size_t>(bins_));
+  const float* __restrict tvg = tvg_.data();
+  const uint8_t* __restrict lut = compress_lut_.data();
+  const int n = bins_;  // a local: stores through int32_t* must not force reloads of a member
   for (int b = b0; b < b1; ++b) {
-    std::fill(acc.begin(), acc.end(), 0.0f);
+    float* __restrict acc = &f.polar[size_t(b) * n];
+    // Main lobe: weighted sum of neighbouring beams (vectorises over bins).
+    std::fill(acc, acc + n, 0.0f);
     for (int d = -K; d <= K; ++d) {
       const int bb = b + d;
       if (bb < 0 || bb >= B) continue;
       const float w = kernel_[size_t(d + K)];
-      const float* src = &f.echo[size_t(bb) * bins_];
-      for (int k = 0; k < bins_; ++k) acc[size_t(k)] += w * src[k];
+      const float* __restrict src = &f.echo[size_t(bb) * n];
+      for (int k = 0; k < n; ++k) acc[k] += w * src[k];
     }
+    // Side-lobe floor over +-S beams from the prefix sums.
     if (im.azimuth_leakage && S > 0) {
-      const float* hi = &f.prefix[size_t(std::min(B, b + S + 1)) * bins_];
-      const float* lo = &f.prefix[size_t(std::max(0, b - S)) * bins_];
-      for (int k = 0; k < bins_; ++k) acc[size_t(k)] += sidelobe_floor_ * (hi[k] - lo[k]);
+      const float* hi = &f.prefix[size_t(std::min(B, b + S + 1)) * n];
+      const float* lo = &f.prefix[size_t(std::max(0, b - S)) * n];
+      const float floor_w = sidelobe_floor_;
+      for (int k = 0; k < n; ++k) acc[k] += floor_w * (hi[k] - lo[k]);
     }
-    const size_t row = size_t(b) * bins_;
-    for (int k = 0; k < bins_; ++k) {
-      float I = acc[size_t(k)];
-      if (noise_mean > 0.0f) I += noise_mean * exponentialFromHash(hashKeys(seed ^ 0x6e6f697365ULL, frame_index, uint64_t(b), uint64_t(k)));
-      I *= tvg_[size_t(k)];
-      if (k < k_min) I = 0.0f;
-      f.polar[row + k] = I;
-      const float db = 3.0103f * fastLog2(std::max(I, 1e-30f));
-      const float x = std::clamp((db + offset) * inv_dyn, 0.0f, 1.0f);
-      f.polar_u8[row + k] = compress_lut_[size_t(x * 4095.0f)];
+    // Receiver noise (before TVG, as in hardware), TVG, then log compression to 8 bit.
+    if (noise_mean > 0.0f) {
+      const auto stream = uint32_t(hashKeys(seed ^ 0x6e6f697365ULL, frame_index, uint64_t(b)));
+      for (int k = 0; k < n; ++k) acc[k] += noise_mean * exponentialFromBits(streamBits(stream, uint32_t(k)));
+    }
+    // Bins below the minimum range have zero gain in the table, so this loop has no branch and
+    // vectorises; the gamma table lookup is a separate gather, chunk by chunk.
+    uint8_t* __restrict out = &f.polar_u8[size_t(b) * n];
+    constexpr int kChunk = 64;
+    alignas(64) int32_t idx[kChunk];
+    for (int k0 = 0; k0 < n; k0 += kChunk) {
+      const int m = std::min(kChunk, n - k0);
+      float* __restrict a = acc + k0;
+      const float* __restrict g = tvg + k0;
+      for (int k = 0; k < m; ++k) {
+        const float I = a[k] * g[k];
+        a[k] = I;
+        const float db = 3.0103f * fastLog2(I > 1e-30f ? I : 1e-30f);
+        float x = (db + offset) * inv_dyn;
+        x = x < 0.0f ? 0.0f : x;
+        x = x > 1.0f ? 1.0f : x;
+        idx[k] = int32_t(x * 4095.0f);
+      }
+      for (int k = 0; k < m; ++k) out[k0 + k] = lut[idx[k]];
     }
   }
 }
@@ -329,9 +347,8 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
     leakAndCompress(r.begin(), r.end(), seed, frame_index, f);
   });
   tbb::parallel_for(tbb::blocked_range<int>(0, f.height, 16), [&](const tbb::blocked_range<int>& r) {
-    remap_.bilinear(f.polar_u8.data(), f.fan.data(), r.begin(), r.end());
-    remap_.nearest(f.polar_instance.data(), f.fan_instance.data(), r.begin(), r.end());
-    remap_.nearest(f.polar_range.data(), f.fan_range.data(), r.begin(), r.end());
+    remap_.gather(f.polar_u8.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
+                  f.fan_instance.data(), f.fan_range.data(), r.begin(), r.end());
   });
 }
 
@@ -349,8 +366,8 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   polar_instance.assign(np, 0);
   polar_range.assign(np, 0.0f);
   echo.assign(np, 0.0f);
-  peak.assign(np, 0.0f);
   prefix.assign(size_t(beams + 1) * bins, 0.0f);
+  speckle_key.assign(np, 0);
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);

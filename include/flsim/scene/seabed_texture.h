@@ -1,7 +1,8 @@
 #pragma once
 // Procedural seabed micro-relief, stored as a periodic table of surface slopes so the renderer
 // perturbs the seabed normal with one bilinear lookup per hit. Heights are fractal value noise
-// (several octaves) plus optional sand ripples; only their gradient is kept.
+// (several octaves) plus optional sand ripples, whose wave vector is rounded to a whole number of
+// waves per period so the table tiles seamlessly; only the gradient is kept.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -33,16 +34,10 @@ class SeabedTexture {
       sx = lerp2(sx_[a], sx_[b], sx_[c], sx_[d], ax, ay);
       sy = lerp2(sy_[a], sy_[b], sy_[c], sy_[d], ax, ay);
     }
-    if (ripple_k_ != 0.0f) {
-      // h = (A) sin(k (x cos t + y sin t)) -> slope = A k cos(.) (cos t, sin t).
-      const float s = ripple_slope_ * std::cos(ripple_k_ * (x * ripple_cos_ + y * ripple_sin_));
-      sx += s * ripple_cos_;
-      sy += s * ripple_sin_;
-    }
   }
 
   /// RMS magnitude of the noise slope (ripples excluded); equals SeabedSpec::roughness.
-  double rmsSlope() const;
+  double rmsSlope() const { return noise_rms_; }
 
  private:
   static constexpr float kInvCell = static_cast<float>(1.0 / kCellM);
@@ -52,7 +47,7 @@ class SeabedTexture {
   }
 
   std::vector<float> sx_, sy_;  // kSize x kSize, row-major (y rows)
-  float ripple_k_{0.0f}, ripple_cos_{1.0f}, ripple_sin_{0.0f}, ripple_slope_{0.0f};
+  double noise_rms_{0.0};
 };
 
 }  // namespace flsim

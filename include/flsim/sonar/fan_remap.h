@@ -21,6 +21,11 @@ class FanRemap {
   template <typename T>
   void nearest(const T* polar, T* fan, int row_begin, int row_end) const;
 
+  /// One pass forming the three fan images of a frame: bilinear display values, nearest ids
+  /// and ranges.
+  void gather(const uint8_t* polar_u8, const uint16_t* polar_id, const float* polar_range, uint8_t* fan_u8,
+              uint16_t* fan_id, float* fan_range, int row_begin, int row_end) const;
+
   int width() const { return width_; }
   int height() const { return height_; }
   /// Fan pixels inside the fan.
@@ -33,6 +38,10 @@ class FanRemap {
   std::vector<float> wb_, wk_;    // weight of b0 + 1 and of k0 + 1
   std::vector<int32_t> db_;       // offset to beam b0 + 1 (0 at the last beam)
   std::vector<int32_t> dk_;       // offset to bin k0 + 1 (0 at the last bin)
+  // Compact form for the per-frame gather (8 bytes a pixel with cell_): bits 0-7 beam weight,
+  // 8-15 bin weight (1/255), 16 has next beam, 17 has next bin, 18 nearest is next beam,
+  // 19 nearest is next bin.
+  std::vector<uint32_t> packed_;
 };
 
 template <typename In, typename Out>

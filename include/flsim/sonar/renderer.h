@@ -63,14 +63,12 @@ class SonarRenderer {
   float dphi_{0.0f};                // [rad] elevation extent of one ray
 
   std::vector<float> loss_;  // per bin: spreading and absorption (1 when off)
-  std::vector<float> tvg_;   // per bin: time-varied gain (1 when off)
+  std::vector<float> tvg_;   // per bin: time-varied gain (1 when off, 0 below min range)
   std::vector<float> kernel_;  // azimuth main lobe taps, centred; size 2K + 1
   float sidelobe_floor_{0.0f};
   std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
   FanRemap remap_;
 };
 
-/// log2 to ~1e-4 (enough for an 8-bit display), vectorisable.
-float fastLog2(float x);
 
 }  // namespace flsim
