@@ -8,7 +8,8 @@ namespace flsim {
 double wrapAngle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0.0) a += 2.0 * kPi;
-  return a - kPi;
+  a -= kPi;
+  return a >= kPi ? -kPi : a;  // rounding can land exactly on +pi
 }
 
 Isometry3 Pose3::toIsometry() const {

@@ -255,6 +255,33 @@ TriangleMesh makeBoxMesh(double lx, double ly, double lz) {
   return m;
 }
 
+TriangleMesh makeSphereMesh(double radius, int segments) {
+  TriangleMesh m;
+  const int rings = std::max(2, segments / 2), n = std::max(3, segments);
+  m.vertices.emplace_back(0.0f, 0.0f, static_cast<float>(-radius));
+  for (int i = 1; i < rings; ++i) {
+    const double polar = kPi * i / rings - kPi / 2;
+    for (int j = 0; j < n; ++j) {
+      const double a = 2.0 * kPi * j / n;
+      m.vertices.emplace_back(static_cast<float>(radius * std::cos(polar) * std::cos(a)),
+                              static_cast<float>(radius * std::cos(polar) * std::sin(a)),
+                              static_cast<float>(radius * std::sin(polar)));
+    }
+  }
+  m.vertices.emplace_back(0.0f, 0.0f, static_cast<float>(radius));
+  const auto ring = [&](int i, int j) { return uint32_t(1 + (i - 1) * n + (j % n)); };
+  const auto top = uint32_t(m.vertices.size() - 1);
+  for (int j = 0; j < n; ++j) {
+    m.triangles.push_back({0, ring(1, j + 1), ring(1, j)});
+    m.triangles.push_back({top, ring(rings - 1, j), ring(rings - 1, j + 1)});
+    for (int i = 1; i + 1 < rings; ++i) {
+      m.triangles.push_back({ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)});
+      m.triangles.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
+    }
+  }
+  return m;
+}
+
 TriangleMesh makeCylinderMesh(double radius, double height, int segments) {
   TriangleMesh m;
   const auto n = static_cast<uint32_t>(segments);

@@ -48,12 +48,25 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
                    uint32_t(db_[p] != 0) << 16 | uint32_t(dk_[p] != 0) << 17 | uint32_t(bn != b0) << 18 |
                    uint32_t(kn != k0) << 19;
     }
+
+  splat_.assign(size_t(blocks()), {});
+  for (int b = 0; b < beams; ++b)
+    for (int k = 0; k < bins; ++k) {
+      const double range = (k + 0.5) * bin_m;
+      if (!inFan(model, range, bearings[size_t(b)])) continue;
+      const Vector2 uv = polarToPixel(model, range, bearings[size_t(b)]);
+      const int u = int(std::floor(uv.x())), v = int(std::floor(uv.y()));
+      if (u < 0 || v < 0 || u >= width_ || v >= height_) continue;
+      splat_[size_t(v / kBlockRows)].emplace_back(b * bins + k, v * width_ + u);
+    }
 }
 
-void FanRemap::gather(const uint8_t* __restrict pu8, const uint16_t* __restrict pid,
-                      const float* __restrict prange, uint8_t* __restrict fu8, uint16_t* __restrict fid,
-                      float* __restrict frange, int row_begin, int row_end) const {
+void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict strength,
+                      const uint16_t* __restrict pid, const float* __restrict prange, uint8_t* __restrict fu8,
+                      uint16_t* __restrict fid, float* __restrict frange, float* __restrict fstrength,
+                      int block) const {
   const int32_t bins = bins_;
+  const int row_begin = block * kBlockRows, row_end = std::min(height_, row_begin + kBlockRows);
   for (int v = row_begin; v < row_end; ++v) {
     const size_t row = size_t(v) * width_;
     for (int u = 0; u < width_; ++u) {
@@ -76,6 +89,15 @@ void FanRemap::gather(const uint8_t* __restrict pu8, const uint16_t* __restrict 
       fid[p] = pid[n];
       frange[p] = prange[n];
     }
+  }
+  // Splat: cells whose centre falls in a pixel replace its nearest-cell sample, the strongest
+  // winning; cells are visited in a fixed order, so ties resolve the same way every time.
+  for (int v = row_begin; v < row_end; ++v) std::fill(fstrength + size_t(v) * width_, fstrength + size_t(v + 1) * width_, -1.0f);
+  for (const auto& [c, p] : splat_[size_t(block)]) {
+    if (pid[c] == 0 || strength[c] <= fstrength[p]) continue;
+    fstrength[p] = strength[c];
+    fid[p] = pid[c];
+    frange[p] = prange[c];
   }
 }
 

@@ -179,14 +179,22 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const float inv_res = float(1.0 / config_.range_resolution_m);
   const float rmin = float(config_.min_range_m), rmax = float(config_.max_range_m);
   const float dtheta = beam_dtheta_[size_t(beam)];
-  const float max_fp_bins = float(im.max_footprint_m) * inv_res;
+  const float max_fp = float(im.max_footprint_m);
   const float inv_cell = float(1.0 / im.speckle_cell_m);
+  const float half_c = std::cos(0.5f * dphi_), half_s = std::sin(0.5f * dphi_);
   const SeabedTexture& texture = scene_.seabedTexture();
   const size_t base = size_t(beam) * rays_per_beam_;
-  const float fbins = float(bins_);
+  const int E = config_.elevation_rays;
 
+  // Pass 1: shade every hit of the beam into the per-thread hit table (elevation order).
+  thread_local std::vector<BeamHit> hits;
+  hits.resize(size_t(rays_per_beam_));
+  for (auto& h : hits) h.geom = -1;
   castBeam(beam, R, o, [&](int r, float t, unsigned geom, float nx, float ny, float nz, float dx, float dy, float dz) {
-    if (t < rmin || t >= rmax) return;
+    BeamHit& h = hits[size_t(r)];
+    h.t = t;
+    h.geom = int(geom);
+    if (t < rmin || t >= rmax) return;  // still recorded: it bounds its neighbours' footprints
     const SurfaceInfo& surf = scene_.surface(geom);
     float inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
     nx *= inv, ny *= inv, nz *= inv;
@@ -199,8 +207,8 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
       nx *= inv, ny *= inv, nz *= inv;
     }
-    float cos_i = std::abs(nx * dx + ny * dy + nz * dz);
-    cos_i = std::max(cos_i, 1e-3f);
+    const float nd = nx * dx + ny * dy + nz * dz;
+    const float cos_i = std::max(std::abs(nd), 1e-3f);
     float e = surf.reflectivity * ray_weight_[base + size_t(r)];
     if (im.incidence) {
       float term = (1.0f - surf.specular) * cos_i;
@@ -210,51 +218,80 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       }
       e *= term;
     }
-    const float fr = t * inv_res;  // continuous bin coordinate: bin k spans [k, k + 1)
-    e *= loss_[size_t(std::min(int(fr), bins_ - 1))];
-
-    // Range extent of the ray's footprint: dR = R (dphi |n.e_phi| + dtheta cos(phi) |n.e_theta|) / cos(i).
-    float width = 1.0f;
+    h.energy = e * loss_[size_t(std::min(int(t * inv_res), bins_ - 1))];
+    h.lo = h.hi = t;
     if (im.footprint_spreading) {
+      // Edges of the ray's elevation extent on the local tangent plane: the rays at phi +- dphi/2
+      // meet the plane n.x = n.p at R (n.d) / (n.d'), d' = d cos(dphi/2) -+ e_phi sin(dphi/2).
       const size_t i = base + size_t(r);
-      const float ex = R(0, 0) * el_x_[i] + R(0, 1) * el_y_[i] + R(0, 2) * el_z_[i];
-      const float ey = R(1, 0) * el_x_[i] + R(1, 1) * el_y_[i] + R(1, 2) * el_z_[i];
-      const float ez = R(2, 0) * el_x_[i] + R(2, 1) * el_y_[i] + R(2, 2) * el_z_[i];
-      const float ax = R(0, 0) * az_x_[i] + R(0, 1) * az_y_[i];
-      const float ay = R(1, 0) * az_x_[i] + R(1, 1) * az_y_[i];
-      const float az = R(2, 0) * az_x_[i] + R(2, 1) * az_y_[i];
-      const float cos_phi = el_z_[i];
-      const float dR = t * (dphi_ * std::abs(nx * ex + ny * ey + nz * ez) +
-                            dtheta * cos_phi * std::abs(nx * ax + ny * ay + nz * az)) / cos_i;
-      width = std::clamp(dR * inv_res, 1.0f, max_fp_bins);
+      const float ne = nx * (R(0, 0) * el_x_[i] + R(0, 1) * el_y_[i] + R(0, 2) * el_z_[i]) +
+                       ny * (R(1, 0) * el_x_[i] + R(1, 1) * el_y_[i] + R(1, 2) * el_z_[i]) +
+                       nz * (R(2, 0) * el_x_[i] + R(2, 1) * el_y_[i] + R(2, 2) * el_z_[i]);
+      const float a = nd * half_c - ne * half_s, b = nd * half_c + ne * half_s;
+      const float ra = a * nd > 1e-9f ? t * nd / a : t + max_fp;
+      const float rb = b * nd > 1e-9f ? t * nd / b : t + max_fp;
+      h.lo = std::max(std::min(ra, rb), t - max_fp);
+      h.hi = std::min(std::max(ra, rb), t + max_fp);
+      // Azimuth extent (small: one sub-beam), linearised.
+      const float na = nx * (R(0, 0) * az_x_[i] + R(0, 1) * az_y_[i]) + ny * (R(1, 0) * az_x_[i] + R(1, 1) * az_y_[i]) +
+                       nz * (R(2, 0) * az_x_[i] + R(2, 1) * az_y_[i]);
+      const float daz = 0.5f * t * dtheta * el_z_[i] * std::abs(na) / cos_i;
+      h.lo -= daz;
+      h.hi += daz;
     }
-    const float lo = std::max(0.0f, fr - 0.5f * width), hi = std::min(fbins, fr + 0.5f * width);
-    if (hi <= lo) return;
-    const float density = e / width;
-
-    // The scatterer key: a hash of the map-frame cell the ray hit (static scene -> static
-    // speckle), or of the frame and ray in per-frame mode.
-    uint32_t key = 0;
+    h.key = 0;
     if (im.speckle != SpeckleModel::kOff) {
-      key = uint32_t(im.speckle_mode == SpeckleMode::kScatterer
-                         ? hashKeys(seed, geom, hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
-                                                         uint64_t(int64_t(std::floor(py * inv_cell))),
-                                                         uint64_t(int64_t(std::floor(pz * inv_cell)))))
-                         : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r)));
+      // The scatterer key: a hash of the map-frame cell the ray hit (static scene -> static
+      // speckle), or of the frame and ray in per-frame mode.
+      h.key = uint32_t(im.speckle_mode == SpeckleMode::kScatterer
+                           ? hashKeys(seed, geom, hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
+                                                           uint64_t(int64_t(std::floor(py * inv_cell))),
+                                                           uint64_t(int64_t(std::floor(pz * inv_cell)))))
+                           : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r)));
     }
-    const int k_lo = int(lo), k_end = std::min(bins_, int(std::ceil(hi)));
-    for (int k = k_lo; k < k_end; ++k) {
-      const float overlap = std::min(hi, float(k + 1)) - std::max(lo, float(k));
+    h.instance = surf.instance_id;
+  });
+
+  // Pass 2: deposit each echo over its range footprint. Where an elevation neighbour hit a
+  // different surface (an edge), the footprint stops halfway to that neighbour's range, so an
+  // echo does not bleed past the end of the object that made it.
+  const float fbins = float(bins_);
+  for (int r = 0; r < rays_per_beam_; ++r) {
+    const BeamHit& h = hits[size_t(r)];
+    if (h.geom < 0 || h.t < rmin || h.t >= rmax) continue;
+    float lo = h.lo, hi = h.hi;
+    const int k = r % E;
+    for (int side = -1; side <= 1; side += 2) {
+      if (k + side < 0 || k + side >= E) continue;
+      const BeamHit& n = hits[size_t(r + side)];
+      if (n.geom == h.geom) continue;
+      const float limit = n.geom < 0 ? h.t + max_fp : 0.5f * (h.t + n.t);
+      if (limit > h.t) hi = std::min(hi, std::max(limit, h.t));
+      else lo = std::max(lo, std::min(limit, h.t));
+    }
+    float blo = lo * inv_res, bhi = hi * inv_res;
+    if (bhi - blo < 1.0f) {  // narrower than a bin: a one-bin box, i.e. linear interpolation
+      const float c = h.t * inv_res;
+      blo = c - 0.5f, bhi = c + 0.5f;
+    }
+    const float width = bhi - blo;
+    blo = std::max(0.0f, blo);
+    bhi = std::min(fbins, bhi);
+    if (bhi <= blo) continue;
+    const float density = h.energy / width;
+    const int k_end = std::min(bins_, int(std::ceil(bhi)));
+    for (int b = int(blo); b < k_end; ++b) {
+      const float overlap = std::min(bhi, float(b + 1)) - std::max(blo, float(b));
       const float c = density * overlap;
-      echo[k] += c;
-      if (c > peak[k]) {
-        peak[k] = c;
-        inst[k] = surf.instance_id;
-        range[k] = t;
-        keys[k] = key;
+      echo[b] += c;
+      if (c > peak[b]) {
+        peak[b] = c;
+        inst[b] = h.instance;
+        range[b] = h.t;
+        keys[b] = h.key;
       }
     }
-  });
+  }
 
   // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
   // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
@@ -346,9 +383,10 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   tbb::parallel_for(tbb::blocked_range<int>(0, B, 16), [&](const tbb::blocked_range<int>& r) {
     leakAndCompress(r.begin(), r.end(), seed, frame_index, f);
   });
-  tbb::parallel_for(tbb::blocked_range<int>(0, f.height, 16), [&](const tbb::blocked_range<int>& r) {
-    remap_.gather(f.polar_u8.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
-                  f.fan_instance.data(), f.fan_range.data(), r.begin(), r.end());
+  tbb::parallel_for(tbb::blocked_range<int>(0, remap_.blocks(), 1), [&](const tbb::blocked_range<int>& r) {
+    for (int block = r.begin(); block != r.end(); ++block)
+      remap_.gather(f.polar_u8.data(), f.polar.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
+                    f.fan_instance.data(), f.fan_range.data(), f.fan_strength.data(), block);
   });
 }
 
@@ -371,6 +409,7 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);
+  fan_strength.assign(nf, 0.0f);
 }
 
 }  // namespace flsim

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "flsim/scene/ray_scene.h"
+#include "flsim/sonar/frame_io.h"
 #include "flsim/sonar/renderer.h"
 
 namespace flsim {
@@ -13,6 +14,7 @@ ProjectionValidation validateProjection(const SonarConfig& base, const Projectio
   config.imaging.speckle = SpeckleModel::kOff;
   config.imaging.noise = false;
   config.subbeam_rays = std::max(config.subbeam_rays, opt.subbeam_rays);
+  config.elevation_rays = std::max(config.elevation_rays, opt.elevation_rays);
   config.validate();
   const ProjectionModel model(config);
 
@@ -27,13 +29,11 @@ ProjectionValidation validateProjection(const SonarConfig& base, const Projectio
       Scene scene;
       scene.description.seabed.depth_m = 10.0 * config.max_range_m;  // out of reach
       scene.description.seabed.roughness = 0.0;
-      const double half_h = R * std::tan(model.half_aperture) + 0.5;
       AssetSpec spec;
-      spec.name = "pole";
+      spec.name = "target";
       spec.pose.x = R * std::cos(th);
       spec.pose.y = R * std::sin(th);
-      spec.pose.z = -half_h;
-      addAsset(scene, spec, makeCylinderMesh(opt.pole_radius_m, 2.0 * half_h, 16), Material{0.9, 0.0, 0.3});
+      addAsset(scene, spec, makeSphereMesh(opt.sphere_radius_m, 24), Material{0.9, 0.0, 0.3});
       const RayScene rays(scene);
       const SonarRenderer renderer(rays, config, scene.description.water, 0.0);
       renderer.render(X_MS, 1, 0, frame);
@@ -42,16 +42,19 @@ ProjectionValidation validateProjection(const SonarConfig& base, const Projectio
       ProjectionTarget t;
       t.range_m = R;
       t.azimuth_rad = th;
-      t.expected_px = polarToPixel(model, R - opt.pole_radius_m, th);
+      t.expected_px = polarToPixel(model, R - 0.75 * opt.sphere_radius_m, th);
       double sw = 0.0, su = 0.0, sv = 0.0;
-      for (int v = 0; v < frame.height; ++v)
-        for (int u = 0; u < frame.width; ++u) {
+      const int u0 = std::max(0, int(t.expected_px.x() - opt.window_px)), u1 = std::min(frame.width, int(t.expected_px.x() + opt.window_px) + 1);
+      const int v0 = std::max(0, int(t.expected_px.y() - opt.window_px)), v1 = std::min(frame.height, int(t.expected_px.y() + opt.window_px) + 1);
+      for (int v = v0; v < v1; ++v)
+        for (int u = u0; u < u1; ++u) {
+          const Vector2 c(u + 0.5, v + 0.5);
+          if ((c - t.expected_px).norm() > opt.window_px) continue;
           const size_t p = size_t(v) * frame.width + u;
-          if (frame.fan_instance[p] != assetInstance(0)) continue;
           const double w = frame.fan_intensity[p];
-          sw += w, su += w * (u + 0.5), sv += w * (v + 0.5);
-          ++t.pixels;
+          sw += w, su += w * c.x(), sv += w * c.y();
         }
+      t.pixels = countInstancePixels(frame, assetInstance(0));
       if (t.pixels > 0 && sw > 0.0) {
         t.measured_px = Vector2(su / sw, sv / sw);
         t.error_px = (t.measured_px - t.expected_px).norm();

@@ -19,7 +19,10 @@ YAML::Node loadYamlFile(const std::string& path) {
 
 YamlMap::YamlMap(const YAML::Node& node, std::string context)
     : node_(node), context_(std::move(context)) {
-  if (!node_.IsMap()) throw Error(context_ + ": expected a mapping of keys to values");
+  if (!node_.IsMap()) {
+    const bool file_level = !context_.empty() && context_.back() == ':';
+    throw Error(context_ + (file_level ? " " : ": ") + "expected a mapping of keys to values");
+  }
 }
 
 bool YamlMap::has(const std::string& key) const { return static_cast<bool>(node_[key]); }

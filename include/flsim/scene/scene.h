@@ -51,6 +51,8 @@ void addAsset(Scene& scene, AssetSpec spec, TriangleMesh mesh, Material material
 
 /// Axis-aligned box [-lx/2, lx/2] x [-ly/2, ly/2] x [0, lz] with outward-facing triangles.
 TriangleMesh makeBoxMesh(double lx, double ly, double lz);
+/// UV sphere of `radius` centred on the origin.
+TriangleMesh makeSphereMesh(double radius, int segments);
 /// Vertical cylinder of `radius` on z in [0, height] with `segments` sides, capped.
 TriangleMesh makeCylinderMesh(double radius, double height, int segments);
 

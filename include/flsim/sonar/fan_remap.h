@@ -21,10 +21,19 @@ class FanRemap {
   template <typename T>
   void nearest(const T* polar, T* fan, int row_begin, int row_end) const;
 
-  /// One pass forming the three fan images of a frame: bilinear display values, nearest ids
-  /// and ranges.
-  void gather(const uint8_t* polar_u8, const uint16_t* polar_id, const float* polar_range, uint8_t* fan_u8,
-              uint16_t* fan_id, float* fan_range, int row_begin, int row_end) const;
+  /// Rows per block of gather(); blocks are independent, so they can run in parallel.
+  static constexpr int kBlockRows = 16;
+  int blocks() const { return (height_ + kBlockRows - 1) / kBlockRows; }
+
+  /// Forms the three fan images of one block of rows: bilinear display values, and the
+  /// ground truth. A fan pixel is usually wider than a beam (at 10 m, 440 px span ~4 beams of
+  /// 512), so sampling ids at the nearest cell would drop thin objects; instead every polar
+  /// cell is splatted onto the pixel holding its centre and the pixel keeps the id and range of
+  /// its strongest cell (by `polar_strength`); pixels no cell centre falls in (where the polar
+  /// grid is coarser than the fan) take the nearest cell.
+  void gather(const uint8_t* polar_u8, const float* polar_strength, const uint16_t* polar_id,
+              const float* polar_range, uint8_t* fan_u8, uint16_t* fan_id, float* fan_range,
+              float* fan_strength_scratch, int block) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -42,6 +51,9 @@ class FanRemap {
   // 8-15 bin weight (1/255), 16 has next beam, 17 has next bin, 18 nearest is next beam,
   // 19 nearest is next bin.
   std::vector<uint32_t> packed_;
+  // Splat lists: for each block of rows, the (cell, pixel) pairs whose cell centre falls in it,
+  // in cell order (deterministic).
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> splat_;
 };
 
 template <typename In, typename Out>

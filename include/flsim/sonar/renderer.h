@@ -18,6 +18,16 @@ namespace flsim {
 
 class SonarRenderer {
  public:
+  /// One shaded ray hit of a beam (internal scratch of render()).
+  struct BeamHit {
+    float t;         // [m] hit distance
+    float energy;    // echo energy after losses
+    float lo, hi;    // [m] range extent of the footprint
+    uint32_t key;    // speckle key
+    int geom;        // Embree geometry id, -1 = miss
+    uint16_t instance;
+  };
+
   /// `config` must be valid (validate() is called). `water` gives absorption at the sonar's
   /// frequency; `depth_m` the depth it is evaluated at.
   SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water, double depth_m);

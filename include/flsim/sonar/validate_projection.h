@@ -1,8 +1,11 @@
 #pragma once
-// Checks the renderer against the projection model: thin vertical poles (point-like in the fan
-// image, since every elevation maps to one pixel) are rendered one at a time at many (R, theta)
-// across the fan, and the intensity-weighted centroid of each pole's echo pixels is compared
-// with the pixel the projection model gives for the pole's nearest surface point.
+// Checks the renderer against the projection model: small spheres (point-like targets) are
+// rendered one at a time at many (R, theta) across the fan, on the sonar's horizontal plane, and
+// the intensity-weighted centroid of each echo in the fan image is compared with the pixel the
+// projection model gives for the sphere. A sphere's echo comes from its front cap: for a
+// Lambertian sphere of radius r the intensity-weighted mean range is R - 3r/4, which is the
+// point projected. (A vertical pole is no point target: its points at elevation phi lie at slant
+// range R / cos(phi), so its echo smears to longer range.)
 #include <vector>
 
 #include "flsim/sonar/projection.h"
@@ -16,7 +19,7 @@ struct ProjectionTarget {
   Vector2 expected_px{0.0, 0.0};
   Vector2 measured_px{0.0, 0.0};
   double error_px{0.0};
-  long pixels{0};  // echo pixels of the target (0 = not seen: counts as a failure)
+  long pixels{0};  // fan pixels whose strongest return is the target (0 = not seen: a failure)
 };
 
 struct ProjectionValidation {
@@ -29,8 +32,10 @@ struct ProjectionValidation {
 struct ProjectionValidationOptions {
   int ranges{8};          // targets along range, from min_range + 1 m to 0.95 max_range
   int azimuths{9};        // targets across +-0.95 FoV/2
-  double pole_radius_m{0.01};
-  int subbeam_rays{8};    // azimuth oversampling so a thin pole is always hit
+  double sphere_radius_m{0.02};
+  int elevation_rays{256};  // elevation oversampling so a small sphere is always hit
+  int subbeam_rays{8};      // azimuth oversampling, likewise
+  double window_px{10.0};   // centroid window radius around the expected pixel
 };
 
 /// Runs the check for `config` (speckle and noise are switched off: they would move the

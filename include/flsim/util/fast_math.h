@@ -25,8 +25,10 @@ inline float fastLog2(float x) {
   i = (i & 0x007fffffU) | 0x3f800000U;  // mantissa in [1, 2)
   float m;
   std::memcpy(&m, &i, sizeof m);
-  const float p = -1.7417939f + (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m;
-  return e + p;
+  // log2(m) = (2 / ln 2) atanh(t), t = (m - 1) / (m + 1) in [0, 1/3): odd series to t^7
+  // (truncation < 2e-5).
+  const float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+  return e + 2.8853901f * t * (1.0f + t2 * (0.33333333f + t2 * (0.2f + t2 * 0.14285714f)));
 }
 
 /// Exponential(1) variate from 32 random bits: -ln(u), u in (0, 1).

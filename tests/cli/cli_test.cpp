@@ -1,0 +1,269 @@
+// The flsim tool end to end: bad input gives one clear error line, a non-zero exit and no
+// output directory; a good render writes every file, deterministically.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct RunResult {
+  int exit_code{-1};
+  std::string out, err;
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(::testing::TempDir()) / ("flsim_cli_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `flsim <args>` from the source directory, capturing stdout and stderr.
+  RunResult flsim(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = "cd " + quote(FLSIM_SOURCE_DIR) + " && " + quote(FLSIM_BINARY) + " " + args + " >" +
+                            quote(out.string()) + " 2>" + quote(err.string());
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(out);
+    r.err = readFile(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream f(p);
+    f << text;
+    return p.string();
+  }
+
+  // Expects a failed run: non-zero exit, exactly one stderr line "flsim: error: ..." containing
+  // every one of `parts`, and no output directory `out`.
+  void expectOneLineError(const RunResult& r, const std::vector<std::string>& parts, const fs::path& out) {
+    EXPECT_NE(r.exit_code, 0);
+    ASSERT_FALSE(r.err.empty());
+    EXPECT_EQ(r.err.rfind("flsim: error:", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.back(), '\n') << r.err;
+    for (const auto& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << "'" << p << "' not in: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << out;
+  }
+
+  std::string render(const std::string& scene, const std::string& pose, const fs::path& out,
+                     const std::string& extra = "") {
+    return "render --scene " + quote(scene) + " --pose " + quote(pose) + " --out " + quote(out.string()) + extra;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kBox = std::string(FLSIM_SOURCE_DIR) + "/tests/fixtures/meshes/box.obj";
+
+TEST_F(Cli, MissingMesh) {
+  const std::string scene =
+      write("scene.yaml", "assets:\n  - {name: a, mesh: parts/no_such_mesh.obj, pose: {x: 0, y: 0}}\n");
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render(scene, "-10,0,-26,0", out)), {"no_such_mesh.obj", "scene.yaml"}, out);
+}
+
+TEST_F(Cli, MalformedYaml) {
+  const std::string scene = write("bad.yaml", "assets:\n  - {name: a, mesh: [x\n");
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render(scene, "-10,0,-26,0", out)), {scene, "line"}, out);
+}
+
+TEST_F(Cli, UnknownKey) {
+  const std::string scene =
+      write("scene.yaml", "assets:\n  - {name: a, mesh: " + kBox + ", pose: {x: 0, y: 0}, colour: red}\n");
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render(scene, "-10,0,-26,0", out)), {"assets[0].colour", scene}, out);
+}
+
+TEST_F(Cli, NanPose) {
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render("scenes/plant.yaml", "nan,0,-26,0", out)), {"--pose", "nan"}, out);
+}
+
+TEST_F(Cli, PoseWithWrongCount) {
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render("scenes/plant.yaml", "1,2", out)), {"--pose", "1,2"}, out);
+}
+
+TEST_F(Cli, PoseNotANumber) {
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render("scenes/plant.yaml", "1,2,abc,4", out)), {"--pose", "abc"}, out);
+}
+
+TEST_F(Cli, SonarFovTooWide) {
+  const std::string sonar = write("sonar.yaml", "horizontal_fov_deg: 180\n");
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render("scenes/plant.yaml", "-10,0,-26,0", out, " --sonar " + quote(sonar))),
+                     {"horizontal_fov_deg", "180", sonar}, out);
+}
+
+TEST_F(Cli, SonarNegativeRange) {
+  const std::string sonar = write("sonar.yaml", "max_range_m: -5\n");
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render("scenes/plant.yaml", "-10,0,-26,0", out, " --sonar " + quote(sonar))),
+                     {"max_range_m", "-5", sonar}, out);
+}
+
+TEST_F(Cli, OutUnderRegularFile) {
+  const std::string file = write("plain.txt", "I am a file\n");
+  const fs::path out = fs::path(file) / "out";
+  expectOneLineError(flsim(render("scenes/plant.yaml", "-10,-4,-26,20", out)), {out.string()}, out);
+  EXPECT_EQ(readFile(file), "I am a file\n");
+  // Nothing else appeared beside the file either.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"plain.txt"});
+}
+
+TEST_F(Cli, GoodRenderWritesEverything) {
+  const fs::path out = dir_ / "frame";
+  const RunResult r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  for (const char* f : {"fan.png", "polar.png", "fan_instances.png", "polar_intensity.npy", "frame.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  // No staging or temporary files are left anywhere.
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.find("staging"), std::string::npos) << e.path();
+    EXPECT_EQ(name.find(".tmp"), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(readFile(out / "fan.png").substr(1, 3), "PNG");
+  EXPECT_EQ(readFile(out / "polar_intensity.npy").substr(1, 5), "NUMPY");
+
+  const nlohmann::json j = nlohmann::json::parse(readFile(out / "frame.json"));
+  for (const char* key : {"vehicle_pose", "sonar_pose"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    const auto& p = j[key];
+    for (const char* k : {"x", "y", "z", "roll", "pitch", "yaw"}) EXPECT_TRUE(p[k].is_number()) << key << "." << k;
+    ASSERT_TRUE(p["matrix"].is_array());
+    ASSERT_EQ(p["matrix"].size(), 4u);
+    for (const auto& row : p["matrix"]) ASSERT_EQ(row.size(), 4u);
+    EXPECT_DOUBLE_EQ(p["matrix"][3][3].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(p["matrix"][3][0].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(p["matrix"][0][3].get<double>(), p["x"].get<double>());
+    EXPECT_DOUBLE_EQ(p["matrix"][2][3].get<double>(), p["z"].get<double>());
+  }
+  const auto& vp = j["vehicle_pose"];
+  EXPECT_DOUBLE_EQ(vp["x"].get<double>(), -10.0);
+  EXPECT_DOUBLE_EQ(vp["y"].get<double>(), -4.0);
+  EXPECT_DOUBLE_EQ(vp["z"].get<double>(), -26.0);
+  EXPECT_NEAR(vp["yaw"].get<double>(), 20.0 * kPi / 180.0, 1e-12);  // radians
+  // The sonar is 0.5 m ahead of the vehicle along its yaw, tilted 10 deg down.
+  const auto& sp = j["sonar_pose"];
+  EXPECT_NEAR(sp["x"].get<double>(), -10.0 + 0.5 * std::cos(20.0 * kPi / 180.0), 1e-9);
+  EXPECT_NEAR(sp["y"].get<double>(), -4.0 + 0.5 * std::sin(20.0 * kPi / 180.0), 1e-9);
+  EXPECT_NEAR(sp["z"].get<double>(), -26.0, 1e-9);
+  EXPECT_NEAR(sp["pitch"].get<double>(), 10.0 * kPi / 180.0, 1e-9);
+  EXPECT_NEAR(sp["yaw"].get<double>(), 20.0 * kPi / 180.0, 1e-9);
+
+  ASSERT_TRUE(j["sonar_config"].is_object());
+  EXPECT_DOUBLE_EQ(j["sonar_config"]["max_range_m"].get<double>(), 20.0);
+  EXPECT_EQ(j["sonar_config"]["num_beams"].get<int>(), 512);
+
+  const auto& assets = j["assets"];
+  ASSERT_TRUE(assets.is_array());
+  ASSERT_EQ(assets.size(), 4u);
+  const char* names[] = {"manifold", "wellhead", "protection_cover", "plet"};
+  for (size_t i = 0; i < 4; ++i) {
+    const auto& a = assets[i];
+    EXPECT_EQ(a["name"].get<std::string>(), names[i]);
+    EXPECT_TRUE(a["class"].is_string());
+    EXPECT_EQ(a["instance_id"].get<int>(), int(2 + i));
+    EXPECT_TRUE(a["visible_pixels"].is_number_integer());
+    EXPECT_GE(a["visible_pixels"].get<long>(), 0);
+    const auto& o = a["obb_pose"];
+    ASSERT_TRUE(o.is_object()) << names[i];
+    ASSERT_EQ(o["center"].size(), 2u);
+    EXPECT_TRUE(o["angle"].is_number());
+    ASSERT_EQ(o["size"].size(), 2u);
+    ASSERT_EQ(o["corners"].size(), 4u);
+    for (const auto& c : o["corners"]) EXPECT_EQ(c.size(), 2u);
+  }
+  // The manifold is ~10 m ahead, near the boresight: clearly visible, its box near mid-image.
+  EXPECT_GT(assets[0]["visible_pixels"].get<long>(), 100);
+  const double u = assets[0]["obb_pose"]["center"][0].get<double>();
+  const double v = assets[0]["obb_pose"]["center"][1].get<double>();
+  EXPECT_GT(u, 150.0);
+  EXPECT_LT(u, 290.0);
+  EXPECT_GT(v, 100.0);
+  EXPECT_LT(v, 400.0);
+  // The far assets (~100 m away) are out of a 20 m sonar's view.
+  EXPECT_EQ(assets[2]["visible_pixels"].get<long>(), 0);
+  EXPECT_EQ(assets[3]["visible_pixels"].get<long>(), 0);
+}
+
+TEST_F(Cli, RenderIsDeterministic) {
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  ASSERT_EQ(flsim(render("scenes/plant.yaml", "-10,-4,-26,20", a)).exit_code, 0);
+  ASSERT_EQ(flsim(render("scenes/plant.yaml", "-10,-4,-26,20", b)).exit_code, 0);
+  const std::string fa = readFile(a / "fan.png");
+  EXPECT_GT(fa.size(), 1000u);
+  EXPECT_TRUE(fa == readFile(b / "fan.png"));
+  EXPECT_TRUE(readFile(a / "polar_intensity.npy") == readFile(b / "polar_intensity.npy"));
+}
+
+TEST_F(Cli, SeedChangesTheImage) {
+  // The determinism test above could pass with a constant image; a different seed must differ.
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  ASSERT_EQ(flsim(render("scenes/plant.yaml", "-10,-4,-26,20", a, " --seed 1")).exit_code, 0);
+  ASSERT_EQ(flsim(render("scenes/plant.yaml", "-10,-4,-26,20", b, " --seed 2")).exit_code, 0);
+  EXPECT_FALSE(readFile(a / "fan.png") == readFile(b / "fan.png"));
+}
+
+TEST_F(Cli, ThreadCountDoesNotChangeTheResult) {
+  const fs::path one = dir_ / "one", two = dir_ / "two";
+  const RunResult r1 = flsim("--threads 1 " + render("scenes/plant.yaml", "-10,-4,-26,20", one));
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  const RunResult r2 = flsim("--threads 2 " + render("scenes/plant.yaml", "-10,-4,-26,20", two));
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_TRUE(readFile(one / "fan.png") == readFile(two / "fan.png"));
+  EXPECT_TRUE(readFile(one / "polar_intensity.npy") == readFile(two / "polar_intensity.npy"));
+}
+
+TEST_F(Cli, RenderIntoExistingDirectoryKeepsOtherFiles) {
+  const fs::path out = dir_ / "existing";
+  fs::create_directories(out);
+  write("existing/notes.txt", "keep me");
+  ASSERT_EQ(flsim(render("scenes/plant.yaml", "-10,-4,-26,20", out)).exit_code, 0);
+  EXPECT_EQ(readFile(out / "notes.txt"), "keep me");
+  EXPECT_TRUE(fs::is_regular_file(out / "fan.png"));
+}
+
+}  // namespace

@@ -1,0 +1,289 @@
+// Renderer properties on tiny scenes built in code: geometry lands where the projection model
+// puts it, shadows fall behind objects, losses behave, speckle is tied to the scatterer, and
+// the output does not depend on the thread count.
+#include "flsim/sonar/renderer.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "flsim/util/fast_math.h"
+#include "flsim/sonar/validate_projection.h"
+
+namespace flsim {
+namespace {
+
+constexpr double kDepth = 10.0;
+
+// Flat seabed at -10 m and, optionally, a 1 x 1 x 2 m box (asset 0) at (x, y).
+Scene testScene(bool with_box, double box_x = 10.0, double box_y = 0.0) {
+  Scene s;
+  s.description.seabed.depth_m = kDepth;
+  s.description.seabed.roughness = 0.0;
+  if (with_box) {
+    AssetSpec spec;
+    spec.name = "box";
+    spec.pose.x = box_x;
+    spec.pose.y = box_y;
+    spec.pose.z = -kDepth;
+    addAsset(s, spec, makeBoxMesh(1.0, 1.0, 2.0), Material{0.9, 0.0, 0.3});
+  }
+  return s;
+}
+
+// A level vehicle at 3 m altitude at the origin facing +x; the default mount tilts 10 deg down.
+Isometry3 sonarPose(const SonarConfig& c, double x = 0.0, double y = 0.0) {
+  Pose3 vehicle;
+  vehicle.x = x;
+  vehicle.y = y;
+  vehicle.z = -kDepth + 3.0;
+  return vehicle.toIsometry() * c.mountPose();
+}
+
+SonarConfig quietConfig() {
+  SonarConfig c;
+  c.imaging.speckle = SpeckleModel::kOff;
+  c.imaging.noise = false;
+  return c;
+}
+
+double meanSeabedIntensity(const SonarFrame& f, double r0, double r1, double res) {
+  double sum = 0.0;
+  long n = 0;
+  for (int b = 0; b < f.beams; ++b)
+    for (int k = int(r0 / res); k < int(r1 / res); ++k)
+      if (f.polar_instance[f.polarIndex(b, k)] == kSeabedInstance) sum += f.polar[f.polarIndex(b, k)], ++n;
+  return n ? sum / n : 0.0;
+}
+
+TEST(FastMath, Log2AccurateToTenThousandth) {
+  double worst = 0.0;
+  for (float x = 1e-20f; x < 1e20f; x *= 1.37f) worst = std::max(worst, std::abs(double(fastLog2(x)) - std::log2(double(x))));
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(FastMath, ExponentialVariatesHaveUnitMeanAndVariance) {
+  double s = 0.0, s2 = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double e = exponentialFromBits(streamBits(12345u, uint32_t(i)));
+    s += e, s2 += e * e;
+  }
+  const double mean = s / n, var = s2 / n - mean * mean;
+  EXPECT_NEAR(mean, 1.0, 0.01);
+  EXPECT_NEAR(var, 1.0, 0.03);
+}
+
+TEST(Renderer, AssetAppearsWhereTheProjectionPutsIt) {
+  // The renderer and the projection model agree on thin poles across the whole fan.
+  ProjectionValidationOptions opt;
+  opt.ranges = 4;
+  opt.azimuths = 5;
+  const ProjectionValidation v = validateProjection(SonarConfig{}, opt);
+  EXPECT_EQ(v.missed, 0);
+  EXPECT_LE(v.median_error_px, 0.5);
+  EXPECT_LE(v.max_error_px, 1.5);
+}
+
+TEST(Renderer, BoxEchoLiesWhereItsCornersProject) {
+  const Scene scene = testScene(true, 10.0, -3.6);  // ~20 deg to starboard
+  const RayScene rays(scene);
+  const SonarConfig c = quietConfig();
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f;
+  const Isometry3 X_MS = sonarPose(c);
+  r.render(X_MS, 1, 0, f);
+  // The pixel box spanned by the projections of the 1 x 1 x 2 m box's eight corners (the echo
+  // comes from all heights of the box, and each height has its own slant range), widened by
+  // the azimuth beam blur (1 deg at ~10.6 m = 2.3 px) and a range cell.
+  const ProjectionModel& m = r.projection();
+  const Isometry3 X_SM = X_MS.inverse();
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  for (int i = 0; i < 8; ++i) {
+    const Vector3 p_M(10.0 + ((i & 1) ? 0.5 : -0.5), -3.6 + ((i & 2) ? 0.5 : -0.5), -kDepth + ((i & 4) ? 2.0 : 0.0));
+    const Vector2 uv = projectPoint(m, X_SM * p_M);
+    u0 = std::min(u0, uv.x()), u1 = std::max(u1, uv.x()), v0 = std::min(v0, uv.y()), v1 = std::max(v1, uv.y());
+  }
+  EXPECT_GT(u0, c.image_width_px / 2.0) << "starboard is on the right";
+  const double margin = 3.5;
+  long n = 0, outside = 0;
+  double su = 0.0, sv = 0.0;
+  for (int v = 0; v < f.height; ++v)
+    for (int u = 0; u < f.width; ++u)
+      if (f.fan_instance[size_t(v) * f.width + u] == assetInstance(0)) {
+        const double cu = u + 0.5, cv = v + 0.5;
+        su += cu, sv += cv, ++n;
+        outside += cu < u0 - margin || cu > u1 + margin || cv < v0 - margin || cv > v1 + margin;
+      }
+  ASSERT_GT(n, 50);
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(su / n, u0);
+  EXPECT_LT(su / n, u1);
+  EXPECT_GT(sv / n, v0);
+  EXPECT_LT(sv / n, v1);
+}
+
+TEST(Renderer, ShadowFallsBehindTheAsset) {
+  const Scene scene = testScene(true, 10.0, 0.0);
+  const RayScene rays(scene);
+  const SonarConfig c = quietConfig();
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f;
+  r.render(sonarPose(c), 1, 0, f);
+  const double res = c.range_resolution_m;
+  const int centre = c.num_beams / 2;                         // straight ahead, through the box
+  const int side = centre + int(degToRad(30.0) / (c.horizontal_fov_rad / c.num_beams));  // 30 deg to port
+  auto seabedBins = [&](int beam, double r0, double r1) {
+    int n = 0;
+    for (int k = int(r0 / res); k < int(r1 / res); ++k) n += f.polar_instance[f.polarIndex(beam, k)] == kSeabedInstance;
+    return n;
+  };
+  // Box top 2 m, sonar 3 m up: the shadow of the 10 m box reaches 30 m, beyond max range.
+  EXPECT_EQ(seabedBins(centre, 11.5, 19.5), 0);
+  EXPECT_GT(seabedBins(side, 11.5, 19.5), int(0.9 * 8.0 / res));
+  // And the box itself is there, in front of the shadow.
+  int box = 0;
+  for (int k = int(9.0 / res); k < int(11.0 / res); ++k) box += f.polar_instance[f.polarIndex(centre, k)] == assetInstance(0);
+  EXPECT_GT(box, 3);
+}
+
+TEST(Renderer, SameOutputForAnyThreadCount) {
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  const SonarConfig c;  // speckle and noise on
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    r.render(sonarPose(c), 42, 7, one);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    r.render(sonarPose(c), 42, 7, two);
+  }
+  EXPECT_EQ(one.polar, two.polar);
+  EXPECT_EQ(one.fan, two.fan);
+  EXPECT_EQ(one.fan_instance, two.fan_instance);
+  SonarFrame other_seed;
+  r.render(sonarPose(c), 43, 7, other_seed);
+  EXPECT_NE(one.polar, other_seed.polar);
+}
+
+TEST(Renderer, IntensityFallsWithRangeWithoutTvg) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  SonarConfig c = quietConfig();
+  c.imaging.tvg = false;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f;
+  r.render(sonarPose(c), 1, 0, f);
+  const double res = c.range_resolution_m;
+  const double near = meanSeabedIntensity(f, 10.0, 12.0, res), mid = meanSeabedIntensity(f, 14.0, 16.0, res),
+               far = meanSeabedIntensity(f, 18.0, 19.9, res);
+  ASSERT_GT(far, 0.0);
+  EXPECT_GT(near, 2.0 * mid);
+  EXPECT_GT(mid, 1.5 * far);
+  // With TVG the fall is largely compensated (the grazing-angle term remains).
+  c.imaging.tvg = true;
+  const SonarRenderer rt(rays, c, scene.description.water, kDepth);
+  rt.render(sonarPose(c), 1, 0, f);
+  const double ratio_tvg = meanSeabedIntensity(f, 10.0, 12.0, res) / meanSeabedIntensity(f, 18.0, 19.9, res);
+  EXPECT_LT(ratio_tvg, near / far / 10.0);
+}
+
+TEST(Renderer, SpeckleIsTiedToTheScatterer) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  SonarConfig c;
+  c.imaging.noise = false;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame a, b;
+  r.render(sonarPose(c), 5, 0, a);
+  r.render(sonarPose(c), 5, 1, b);
+  EXPECT_EQ(a.polar, b.polar) << "static scene, static sonar: the speckle stays put";
+  c.imaging.speckle_mode = SpeckleMode::kFrame;
+  const SonarRenderer rf(rays, c, scene.description.water, kDepth);
+  rf.render(sonarPose(c), 5, 0, a);
+  rf.render(sonarPose(c), 5, 1, b);
+  EXPECT_NE(a.polar, b.polar) << "per-frame speckle changes every frame";
+}
+
+TEST(Renderer, ExponentialSpeckleHasUnitContrast) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  SonarConfig c;
+  c.imaging.noise = false;
+  c.imaging.azimuth_leakage = false;  // leakage averages neighbouring beams
+  c.imaging.tvg = false;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f, plain;
+  r.render(sonarPose(c), 9, 0, f);
+  c.imaging.speckle = SpeckleModel::kOff;
+  const SonarRenderer rp(rays, c, scene.description.water, kDepth);
+  rp.render(sonarPose(c), 9, 0, plain);
+  // Speckle / mean intensity over a homogeneous band of seabed: exponential -> std/mean = 1.
+  double s = 0.0, s2 = 0.0;
+  long n = 0;
+  for (int b = 100; b < 400; ++b)
+    for (int k = int(13.0 / c.range_resolution_m); k < int(15.0 / c.range_resolution_m); ++k) {
+      const double p = plain.polar[f.polarIndex(b, k)];
+      if (p <= 0.0) continue;
+      const double x = f.polar[f.polarIndex(b, k)] / p;
+      s += x, s2 += x * x, ++n;
+    }
+  ASSERT_GT(n, 1000);
+  const double mean = s / n, contrast = std::sqrt(s2 / n - mean * mean) / mean;
+  EXPECT_NEAR(mean, 1.0, 0.05);
+  EXPECT_NEAR(contrast, 1.0, 0.1);
+}
+
+TEST(Renderer, FootprintSpreadingRemovesRangeStripes) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  SonarConfig c = quietConfig();
+  c.elevation_rays = 16;  // few rays: a grazed seabed is sampled sparsely in range
+  auto emptyBins = [&](bool spreading) {
+    c.imaging.footprint_spreading = spreading;
+    const SonarRenderer r(rays, c, scene.description.water, kDepth);
+    SonarFrame f;
+    r.render(sonarPose(c), 1, 0, f);
+    int empty = 0;
+    const int beam = c.num_beams / 2;
+    for (int k = int(12.0 / c.range_resolution_m); k < int(19.0 / c.range_resolution_m); ++k)
+      empty += f.polar_instance[f.polarIndex(beam, k)] == kNoEcho;
+    return empty;
+  };
+  EXPECT_GT(emptyBins(false), 50);
+  EXPECT_EQ(emptyBins(true), 0);
+}
+
+TEST(Renderer, NothingBelowMinimumRange) {
+  const Scene scene = testScene(true, 1.0, 0.0);
+  const RayScene rays(scene);
+  SonarConfig c;
+  c.min_range_m = 2.0;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f;
+  r.render(sonarPose(c), 1, 0, f);
+  for (int b = 0; b < f.beams; ++b)
+    for (int k = 0; (k + 0.5) * c.range_resolution_m < 2.0; ++k) ASSERT_EQ(f.polar[f.polarIndex(b, k)], 0.0f);
+}
+
+TEST(Renderer, CastOnlyCastsEveryRayOfTheFrame) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  const SonarConfig c;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  // Level sonar 3 m above the seabed, 10 deg tilt, aperture +-10 deg: every ray below the
+  // horizon hits the seabed within range iff its depression exceeds asin(3 / 20).
+  const long hits = r.castOnly(sonarPose(c));
+  EXPECT_GT(hits, 0);
+  EXPECT_LT(hits, c.raysPerFrame());
+  const Isometry3 down = sonarPose(c) * Eigen::AngleAxisd(kPi / 2 - degToRad(10.0), Vector3::UnitY());
+  EXPECT_EQ(r.castOnly(down), c.raysPerFrame());  // looking straight down: everything hits
+}
+
+}  // namespace
+}  // namespace flsim

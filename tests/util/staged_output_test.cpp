@@ -1,0 +1,203 @@
+// StagedOutput and writeFileAtomic: a run either writes everything or leaves nothing.
+#include "flsim/util/staged_output.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "flsim/util/error.h"
+
+namespace fs = std::filesystem;
+
+namespace flsim {
+namespace {
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+std::set<std::string> recursiveListing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) names.insert(fs::relative(e.path(), dir).string());
+  return names;
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  ASSERT_TRUE(f.good()) << p;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class StagedOutputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    base_ = fs::path(::testing::TempDir()) /
+            ("flsim_staged_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(base_);
+    fs::create_directories(base_);
+    writeText(base_ / "marker.txt", "x");  // the parent is not empty
+  }
+  void TearDown() override { fs::remove_all(base_); }
+  fs::path base_;
+};
+
+TEST_F(StagedOutputTest, FilesAppearOnlyAfterCommit) {
+  const fs::path out = base_ / "out";
+  {
+    StagedOutput staged(out);
+    writeText(staged.path("a.txt"), "alpha");
+    writeText(staged.path("sub/b.txt"), "beta");
+    EXPECT_FALSE(fs::exists(out / "a.txt"));
+    EXPECT_FALSE(fs::exists(out));
+    staged.commit();
+    EXPECT_EQ(readText(out / "a.txt"), "alpha");
+    EXPECT_EQ(readText(out / "sub" / "b.txt"), "beta");
+  }
+  // Nothing but the destination was added to the parent, and the destination holds only the files.
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt", "out"}));
+  EXPECT_EQ(recursiveListing(out), (std::set<std::string>{"a.txt", "sub", "sub/b.txt"}));
+}
+
+TEST_F(StagedOutputTest, DestinationIsAbsolute) {
+  StagedOutput staged(base_ / "out");
+  EXPECT_TRUE(staged.destination().is_absolute());
+  EXPECT_EQ(staged.destination(), (base_ / "out").lexically_normal());
+}
+
+TEST_F(StagedOutputTest, NoCommitLeavesNothing) {
+  const auto before = listing(base_);
+  {
+    StagedOutput staged(base_ / "out");
+    writeText(staged.path("a.txt"), "alpha");
+    writeText(staged.path("deep/er/b.txt"), "beta");
+  }
+  EXPECT_FALSE(fs::exists(base_ / "out"));
+  EXPECT_EQ(listing(base_), before);
+}
+
+TEST_F(StagedOutputTest, NoCommitAfterThrowLeavesNothing) {
+  const auto before = listing(base_);
+  try {
+    StagedOutput staged(base_ / "out");
+    writeText(staged.path("a.txt"), "alpha");
+    throw Error("simulated failure half-way");
+  } catch (const Error&) {
+  }
+  EXPECT_FALSE(fs::exists(base_ / "out"));
+  EXPECT_EQ(listing(base_), before);
+}
+
+TEST_F(StagedOutputTest, NoCommitRemovesParentsItCreated) {
+  const auto before = listing(base_);
+  {
+    StagedOutput staged(base_ / "x" / "y" / "out");
+    EXPECT_TRUE(fs::is_directory(base_ / "x" / "y"));  // created for the staging directory
+    writeText(staged.path("a.txt"), "alpha");
+  }
+  EXPECT_FALSE(fs::exists(base_ / "x"));
+  EXPECT_EQ(listing(base_), before);
+}
+
+TEST_F(StagedOutputTest, CommitCreatesMissingParents) {
+  {
+    StagedOutput staged(base_ / "x" / "y" / "out");
+    writeText(staged.path("a.txt"), "alpha");
+    staged.commit();
+  }
+  EXPECT_EQ(readText(base_ / "x" / "y" / "out" / "a.txt"), "alpha");
+  EXPECT_EQ(listing(base_ / "x" / "y"), (std::set<std::string>{"out"}));
+}
+
+TEST_F(StagedOutputTest, CommitIntoExistingDirReplacesSameNameKeepsOthers) {
+  const fs::path out = base_ / "out";
+  fs::create_directories(out / "sub");
+  writeText(out / "a.txt", "old a");
+  writeText(out / "keep.txt", "kept");
+  writeText(out / "sub" / "c.txt", "old c");
+  {
+    StagedOutput staged(out);
+    writeText(staged.path("a.txt"), "new a");
+    writeText(staged.path("b.txt"), "new b");
+    writeText(staged.path("sub/c.txt"), "new c");
+    // Before commit the old files are untouched.
+    EXPECT_EQ(readText(out / "a.txt"), "old a");
+    EXPECT_FALSE(fs::exists(out / "b.txt"));
+    staged.commit();
+  }
+  EXPECT_EQ(readText(out / "a.txt"), "new a");
+  EXPECT_EQ(readText(out / "b.txt"), "new b");
+  EXPECT_EQ(readText(out / "keep.txt"), "kept");
+  EXPECT_EQ(readText(out / "sub" / "c.txt"), "new c");
+  EXPECT_EQ(recursiveListing(out), (std::set<std::string>{"a.txt", "b.txt", "keep.txt", "sub", "sub/c.txt"}));
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt", "out"}));
+}
+
+TEST_F(StagedOutputTest, NoCommitIntoExistingDirLeavesItUnchanged) {
+  const fs::path out = base_ / "out";
+  fs::create_directories(out);
+  writeText(out / "a.txt", "old a");
+  const auto before = recursiveListing(out);
+  {
+    StagedOutput staged(out);
+    writeText(staged.path("a.txt"), "new a");
+    writeText(staged.path("b.txt"), "new b");
+  }
+  EXPECT_EQ(recursiveListing(out), before);
+  EXPECT_EQ(readText(out / "a.txt"), "old a");
+}
+
+TEST_F(StagedOutputTest, PathUnderRegularFileThrowsNamingPath) {
+  writeText(base_ / "file.txt", "not a directory");
+  const auto before = listing(base_);
+  for (const fs::path& bad : {base_ / "file.txt" / "out", base_ / "file.txt" / "a" / "b" / "out", base_ / "file.txt"}) {
+    try {
+      StagedOutput staged(bad);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(listing(base_), before) << bad;
+    EXPECT_EQ(readText(base_ / "file.txt"), "not a directory");
+  }
+}
+
+TEST_F(StagedOutputTest, WriteFileAtomicLeavesNoTempFile) {
+  const fs::path p = base_ / "data.bin";
+  std::string bytes("\x00\x01\x02\xff binary", 11);
+  writeFileAtomic(p, bytes);
+  EXPECT_EQ(readText(p), bytes);
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"data.bin", "marker.txt"}));
+  // Replacing an existing file works the same way.
+  writeFileAtomic(p, "second");
+  EXPECT_EQ(readText(p), "second");
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"data.bin", "marker.txt"}));
+}
+
+TEST_F(StagedOutputTest, WriteFileAtomicFailureNamesPath) {
+  const fs::path p = base_ / "no_such_dir" / "data.bin";
+  try {
+    writeFileAtomic(p, "x");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt"}));
+}
+
+}  // namespace
+}  // namespace flsim
