@@ -1,38 +1,10 @@
 #include "flsim/scene/seabed_texture.h"
 
+#include <opencv2/core.hpp>
+
 #include "flsim/util/hash.h"
 
 namespace flsim {
-namespace {
-
-// Periodic value noise of `period` lattice cells over the kSize texture, smoothstep-blended.
-void addOctave(std::vector<double>& h, int period, double amplitude, uint64_t seed) {
-  const int n = SeabedTexture::kSize;
-  std::vector<double> lattice(size_t(period) * period);
-  for (int j = 0; j < period; ++j)
-    for (int i = 0; i < period; ++i)
-      lattice[size_t(j) * period + i] = 2.0 * uniformFromHash(hashKeys(seed, uint64_t(i), uint64_t(j))) - 1.0;
-  const double cells_per_node = double(n) / period;
-  for (int y = 0; y < n; ++y) {
-    const double fy = y / cells_per_node;
-    const int y0 = int(fy) % period, y1 = (y0 + 1) % period;
-    double ty = fy - std::floor(fy);
-    ty = ty * ty * (3.0 - 2.0 * ty);
-    for (int x = 0; x < n; ++x) {
-      const double fx = x / cells_per_node;
-      const int x0 = int(fx) % period, x1 = (x0 + 1) % period;
-      double tx = fx - std::floor(fx);
-      tx = tx * tx * (3.0 - 2.0 * tx);
-      const double a = lattice[size_t(y0) * period + x0], b = lattice[size_t(y0) * period + x1];
-      const double c = lattice[size_t(y1) * period + x0], d = lattice[size_t(y1) * period + x1];
-      const double top = a + (b - a) * tx, bot = c + (d - c) * tx;
-      h[size_t(y) * n + x] += amplitude * (top + (bot - top) * ty);
-    }
-  }
-}
-
-}  // namespace
-
 SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
   const int n = kSize;
   const bool ripples = spec.ripple_wavelength_m > 0.0 && spec.ripple_slope > 0.0;
@@ -41,26 +13,37 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
   sy_.assign(size_t(n) * n, 0.0f);
 
   if (spec.roughness > 0.0) {
-    // Fractal relief: features from ~25 m patches down to ~0.2 m grains, amplitude ~ size^0.8,
-    // so large patches dominate the height but small grains still tilt the normal.
-    std::vector<double> h(size_t(n) * n, 0.0);
-    int octave = 0;
-    for (int period = 2; period <= 256; period *= 2, ++octave)
-      addOctave(h, period, std::pow(double(n) / period, 0.8), hashKeys(spec.texture_seed, uint64_t(octave)));
-    std::vector<double> gx(h.size()), gy(h.size());
-    double sum2 = 0.0;
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const size_t i = size_t(y) * n + x;
-        gx[i] = 0.5 * (h[size_t(y) * n + ((x + 1) % n)] - h[size_t(y) * n + ((x + n - 1) % n)]);
-        gy[i] = 0.5 * (h[size_t((y + 1) % n) * n + x] - h[size_t((y + n - 1) % n) * n + x]);
-        sum2 += gx[i] * gx[i] + gy[i] * gy[i];
+    // Spectral synthesis: a random-phase, isotropic von Karman spectrum
+    // P(k) ~ (k^2 + k0^2)^(-beta/2), beta = 3.5, correlation length 2 pi / k0 = 8 m. The slope
+    // field is the inverse DFT of i k H(k), so it tiles seamlessly and has no lattice artefacts.
+    const double L = n * kCellM, k0 = 2.0 * kPi / 8.0, beta = 3.5;
+    cv::Mat gx(n, n, CV_64FC2), gy(n, n, CV_64FC2);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int fi = i <= n / 2 ? i : i - n, fj = j <= n / 2 ? j : j - n;
+        const double kx = 2.0 * kPi * fi / L, ky = 2.0 * kPi * fj / L;
+        const double k2 = kx * kx + ky * ky;
+        // Hermitian symmetry is not enforced; the real part of the inverse transform is used.
+        const uint64_t h = hashKeys(spec.texture_seed, uint64_t(i), uint64_t(j));
+        const double amp = (i == 0 && j == 0) ? 0.0 : std::pow(k2 + k0 * k0, -beta / 4.0);
+        const double phase = 2.0 * kPi * uniformFromHash(h);
+        const double re = amp * std::cos(phase), im = amp * std::sin(phase);
+        // d/dx of H e^{i k.x} is i kx H.
+        gx.at<cv::Vec2d>(j, i) = cv::Vec2d(-kx * im, kx * re);
+        gy.at<cv::Vec2d>(j, i) = cv::Vec2d(-ky * im, ky * re);
       }
-    const double scale = spec.roughness / std::sqrt(sum2 / double(h.size()));
-    for (size_t i = 0; i < h.size(); ++i) {
-      sx_[i] = static_cast<float>(gx[i] * scale);
-      sy_[i] = static_cast<float>(gy[i] * scale);
-    }
+    cv::Mat sx, sy;
+    cv::dft(gx, sx, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
+    cv::dft(gy, sy, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
+    double sum2 = 0.0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) sum2 += sx.at<double>(j, i) * sx.at<double>(j, i) + sy.at<double>(j, i) * sy.at<double>(j, i);
+    const double scale = spec.roughness / std::sqrt(sum2 / double(n) / double(n));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        sx_[size_t(j) * n + i] = static_cast<float>(sx.at<double>(j, i) * scale);
+        sy_[size_t(j) * n + i] = static_cast<float>(sy.at<double>(j, i) * scale);
+      }
     noise_rms_ = spec.roughness;
   }
 

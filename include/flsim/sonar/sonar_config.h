@@ -47,7 +47,7 @@ struct SonarImaging {
   double noise_db{-72.0};
   // Display: 8-bit value = 255 * clamp((10 log10 I + gain_db + dynamic_range_db) /
   // dynamic_range_db, 0, 1)^gamma.
-  double gain_db{-4.0};            // [dB]
+  double gain_db{-6.0};            // [dB]
   double dynamic_range_db{40.0};  // [dB] > 0
   double gamma{1.0};               // [-] > 0
 };
