@@ -71,13 +71,40 @@ flsim_module(sonar
           src/sonar/validate_projection.cpp
   DEPS flsim_scene TBB::tbb nlohmann_json::nlohmann_json)
 
-add_executable(flsim src/cli/main.cpp src/cli/render_cmd.cpp src/cli/validate_cmd.cpp
-                     src/cli/bench_cmd.cpp)
-target_link_libraries(flsim PRIVATE flsim_sonar CLI11::CLI11 flsim_warnings)
+# Modules below the sonar each live in src/<module>/module.cmake (in dependency order) and
+# append the targets the CLI needs to FLSIM_CLI_LIBS.
+set(FLSIM_CLI_LIBS flsim_sonar)
+if(FLSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+# flsim_test(name SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
+function(flsim_test name)
+  if(NOT FLSIM_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main flsim_warnings)
+  target_compile_definitions(${name} PRIVATE FLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FLSIM_BINARY="$<TARGET_FILE:flsim>")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(module labels dataset nav perception pf mission eval)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/module.cmake)
+    include(${PROJECT_SOURCE_DIR}/src/${module}/module.cmake)
+  endif()
+endforeach()
+
+# The CLI: every src/cli/*_cmd.cpp registers its subcommand (see src/cli/commands.h).
+file(GLOB FLSIM_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(flsim ${FLSIM_CLI_SOURCES})
+target_link_libraries(flsim PRIVATE ${FLSIM_CLI_LIBS} CLI11::CLI11 flsim_warnings)
 target_compile_definitions(flsim PRIVATE FLSIM_VERSION="${PROJECT_VERSION}")
 set_target_properties(flsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(FLSIM_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

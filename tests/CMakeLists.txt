@@ -1,15 +1,4 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
-
-function(flsim_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main flsim_warnings)
-  target_compile_definitions(${name} PRIVATE FLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             FLSIM_BINARY="$<TARGET_FILE:flsim>")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
-endfunction()
-
+# Tests of the core modules; later modules register theirs in src/<module>/module.cmake.
 flsim_test(geometry_test SOURCES geometry/pose_test.cpp DEPS flsim_geometry)
 flsim_test(util_test SOURCES util/yaml_reader_test.cpp util/staged_output_test.cpp util/npy_test.cpp
            DEPS flsim_util)

@@ -17,9 +17,8 @@ namespace flsim::cli {
 namespace {
 
 struct BenchArgs {
-  std::string scene{"scenes/plant.yaml"}, sonar, json;
-  int frames{200};
-  int rounds{5};
+  BenchContext ctx;
+  std::string json;
 };
 
 double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -48,9 +47,11 @@ std::vector<Isometry3> benchPoses(const Scene& scene, const SonarConfig& config)
   return poses;
 }
 
-void runBench(const BenchArgs& a) {
-  const Scene scene = loadScene(a.scene);
-  const SonarConfig config = a.sonar.empty() ? SonarConfig{} : loadSonarConfig(a.sonar);
+// The renderer section: bare Embree casting of a frame's rays (the baseline) against the full
+// frame, interleaved in rounds so drift affects both alike; medians are reported.
+void renderBench(const BenchContext& ctx, nlohmann::json& report) {
+  const Scene scene = loadScene(ctx.scene_path);
+  const SonarConfig config;
   const RayScene rays(scene);
   const SonarRenderer renderer(rays, config, scene.description.water, -scene.seabedZ());
   const auto poses = benchPoses(scene, config);
@@ -61,40 +62,44 @@ void runBench(const BenchArgs& a) {
     renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
   }
   std::vector<double> cast_s, render_s;
-  for (int r = 0; r < a.rounds; ++r) {
+  for (int r = 0; r < ctx.rounds; ++r) {
     auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < a.frames; ++i) sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
+    for (int i = 0; i < ctx.frames; ++i) sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
     auto t1 = std::chrono::steady_clock::now();
-    for (int i = 0; i < a.frames; ++i) renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
+    for (int i = 0; i < ctx.frames; ++i) renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
     auto t2 = std::chrono::steady_clock::now();
-    cast_s.push_back(seconds(t0, t1) / a.frames);
-    render_s.push_back(seconds(t1, t2) / a.frames);
+    cast_s.push_back(seconds(t0, t1) / ctx.frames);
+    render_s.push_back(seconds(t1, t2) / ctx.frames);
   }
   const double cast = median(cast_s), full = median(render_s);
   const double rays_per_frame = double(config.raysPerFrame());
-  nlohmann::json j = {{"scene", a.scene},
-                      {"rays_per_frame", rays_per_frame},
-                      {"bare_raycast_fps", 1.0 / cast},
-                      {"render_fps", 1.0 / full},
-                      {"render_to_raycast_time_ratio", full / cast},
-                      {"mrays_per_s", rays_per_frame / cast * 1e-6},
-                      {"hits_checksum", sink}};
-  std::printf("bare_raycast_fps %.1f  (%.1f Mrays/s)\nrender_fps       %.1f\nratio render/raycast time %.2f\n",
-              1.0 / cast, rays_per_frame / cast * 1e-6, 1.0 / full, full / cast);
-  if (!a.json.empty()) writeFileAtomic(a.json, j.dump(2) + "\n");
+  report["rays_per_frame"] = rays_per_frame;
+  report["bare_raycast_fps"] = 1.0 / cast;
+  report["render_fps"] = 1.0 / full;
+  report["render_to_raycast_time_ratio"] = full / cast;
+  report["mrays_per_s"] = rays_per_frame / cast * 1e-6;
+  report["raycast_hits_checksum"] = sink;
 }
-
-}  // namespace
+const BenchRegistrar kRenderBench{10, renderBench};
 
 void addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("bench", "measure rendering speed against bare ray casting in the same run");
-  cmd->add_option("--scene", a->scene, "scene YAML file");
-  cmd->add_option("--sonar", a->sonar, "sonar YAML file (default: Tritech Gemini 720i)");
+  a->ctx.scene_path = "scenes/plant.yaml";
+  CLI::App* cmd = app.add_subcommand("bench", "measure speed against in-run baselines (render, dataset, filter, ...)");
+  cmd->add_option("--scene", a->ctx.scene_path, "scene YAML file");
   cmd->add_option("--json", a->json, "write the figures to this JSON file");
-  cmd->add_option("--frames", a->frames, "frames per round")->check(CLI::Range(1, 100000));
-  cmd->add_option("--rounds", a->rounds, "rounds (the median is reported)")->check(CLI::Range(1, 100));
-  cmd->callback([a] { runBench(*a); });
+  cmd->add_option("--frames", a->ctx.frames, "work items per round")->check(CLI::Range(1, 100000));
+  cmd->add_option("--rounds", a->ctx.rounds, "rounds (the median is reported)")->check(CLI::Range(1, 100));
+  cmd->callback([a] {
+    nlohmann::json report = {{"scene", a->ctx.scene_path}};
+    runRegisteredBenches(a->ctx, report);
+    for (const auto& [key, value] : report.items())
+      if (value.is_number_float()) std::printf("%-32s %.3f\n", key.c_str(), value.get<double>());
+      else std::printf("%-32s %s\n", key.c_str(), value.dump().c_str());
+    if (!a->json.empty()) writeFileAtomic(a->json, report.dump(2) + "\n");
+  });
 }
+const CommandRegistrar kRegistrar{90, addBenchCommand};
 
+}  // namespace
 }  // namespace flsim::cli

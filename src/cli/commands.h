@@ -3,15 +3,36 @@
 // the library; errors surface as flsim::Error and main() prints them as one line.
 #include <CLI/CLI.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 #include "flsim/geometry/pose.h"
 
 namespace flsim::cli {
 
-void addRenderCommand(CLI::App& app);
-void addValidateProjectionCommand(CLI::App& app);
-void addBenchCommand(CLI::App& app);
+/// Each subcommand file defines one registrar at namespace scope:
+///   static const CommandRegistrar kRegistrar{20, addRenderCommand};
+/// `order` fixes the order in `flsim --help`. main() adds them all.
+using AddCommandFn = void (*)(CLI::App&);
+struct CommandRegistrar {
+  CommandRegistrar(int order, AddCommandFn add);
+};
+/// The registered subcommands, sorted by order.
+void addRegisteredCommands(CLI::App& app);
+
+/// `flsim bench` sections: each adds its figures (JSON keys) to the one report. Registered like
+/// commands; `frames_hint` scales the work (the --frames flag).
+struct BenchContext {
+  std::string scene_path;
+  int frames{200};
+  int rounds{5};
+};
+using BenchFn = void (*)(const BenchContext& ctx, nlohmann::json& report);
+struct BenchRegistrar {
+  BenchRegistrar(int order, BenchFn fn);
+};
+void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report);
 
 /// Parses "x,y,z,yaw_deg" (or with ",roll_deg,pitch_deg") into a pose; throws Error naming
 /// `flag` and the bad value.

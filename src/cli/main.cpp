@@ -14,9 +14,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "worker threads (0 = all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
   app.set_version_flag("--version", FLSIM_VERSION);
-  flsim::cli::addRenderCommand(app);
-  flsim::cli::addValidateProjectionCommand(app);
-  flsim::cli::addBenchCommand(app);
+  flsim::cli::addRegisteredCommands(app);
 
   std::unique_ptr<tbb::global_control> limit;
   app.parse_complete_callback([&] {

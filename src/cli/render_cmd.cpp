@@ -65,6 +65,7 @@ void runRender(const RenderArgs& a) {
 
 }  // namespace
 
+namespace {
 void addRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "render one sonar frame of a scene from a vehicle pose");
@@ -76,5 +77,7 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "seed of speckle and noise");
   cmd->callback([args] { runRender(*args); });
 }
+const CommandRegistrar kRegistrar{10, addRenderCommand};
+}  // namespace
 
 }  // namespace flsim::cli

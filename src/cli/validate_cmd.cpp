@@ -18,8 +18,6 @@ struct ValidateArgs {
   ProjectionValidationOptions options;
 };
 
-}  // namespace
-
 void addValidateProjectionCommand(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
   CLI::App* cmd = app.add_subcommand("validate-projection",
@@ -58,5 +56,8 @@ void addValidateProjectionCommand(CLI::App& app) {
     if (!pass) throw Error("validate-projection: errors above tolerance");
   });
 }
+const CommandRegistrar kRegistrar{20, addValidateProjectionCommand};
+
+}  // namespace
 
 }  // namespace flsim::cli

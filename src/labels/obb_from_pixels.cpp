@@ -1,0 +1,47 @@
+#include "flsim/labels/obb_from_pixels.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace flsim {
+
+std::vector<long> assetPixelCounts(const SonarFrame& f, size_t assets) {
+  std::vector<long> counts(assets, 0);
+  for (uint16_t id : f.fan_instance)
+    if (id >= 2 && size_t(id - 2) < assets) ++counts[size_t(id - 2)];
+  return counts;
+}
+
+std::optional<Obb> obbFromPixels(const SonarFrame& f, uint16_t instance_id, long min_pixels) {
+  // Boundary pixels suffice for the hull; their four corners make the rectangle enclose the
+  // pixel squares.
+  std::vector<cv::Point2f> pts;
+  long count = 0;
+  for (int v = 0; v < f.height; ++v)
+    for (int u = 0; u < f.width; ++u) {
+      const size_t p = size_t(v) * f.width + u;
+      if (f.fan_instance[p] != instance_id) continue;
+      ++count;
+      const bool interior = u > 0 && v > 0 && u + 1 < f.width && v + 1 < f.height &&
+                            f.fan_instance[p - 1] == instance_id && f.fan_instance[p + 1] == instance_id &&
+                            f.fan_instance[p - size_t(f.width)] == instance_id &&
+                            f.fan_instance[p + size_t(f.width)] == instance_id;
+      if (interior) continue;
+      for (int c = 0; c < 4; ++c) pts.emplace_back(float(u + (c & 1)), float(v + (c >> 1)));
+    }
+  if (count < std::max(1L, min_pixels)) return std::nullopt;
+  const cv::RotatedRect rr = cv::minAreaRect(pts);
+  Obb obb;
+  obb.center = Vector2(rr.center.x, rr.center.y);
+  double angle = degToRad(rr.angle);
+  const double w = rr.size.width, h = rr.size.height;
+  // A box is the same after a half turn, so the angle is taken modulo pi.
+  while (angle >= kPi / 2) angle -= kPi;
+  while (angle < -kPi / 2) angle += kPi;
+  obb.angle = angle;
+  obb.size = Vector2(w, h);
+  obb.in_view = true;
+  obb.updateCorners();
+  return obb;
+}
+
+}  // namespace flsim
