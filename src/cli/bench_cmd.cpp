@@ -94,8 +94,10 @@ void addBenchCommand(CLI::App& app) {
     nlohmann::json report = {{"scene", a->ctx.scene_path}};
     runRegisteredBenches(a->ctx, report);
     for (const auto& [key, value] : report.items())
-      if (value.is_number_float()) std::printf("%-32s %.3f\n", key.c_str(), value.get<double>());
-      else std::printf("%-32s %s\n", key.c_str(), value.dump().c_str());
+      if (value.is_number_float())
+        std::printf("%-32s %.3f\n", key.c_str(), value.get<double>());
+      else
+        std::printf("%-32s %s\n", key.c_str(), value.dump().c_str());
     if (!a->json.empty()) writeFileAtomic(a->json, report.dump(2) + "\n");
   });
 }

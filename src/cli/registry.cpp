@@ -19,8 +19,12 @@ std::vector<std::pair<int, BenchFn>>& benches() {
 
 }  // namespace
 
-CommandRegistrar::CommandRegistrar(int order, AddCommandFn add) { commands().emplace_back(order, add); }
-BenchRegistrar::BenchRegistrar(int order, BenchFn fn) { benches().emplace_back(order, fn); }
+CommandRegistrar::CommandRegistrar(int order, AddCommandFn add) {
+  commands().emplace_back(order, add);
+}
+BenchRegistrar::BenchRegistrar(int order, BenchFn fn) {
+  benches().emplace_back(order, fn);
+}
 
 void addRegisteredCommands(CLI::App& app) {
   auto list = commands();

@@ -56,8 +56,8 @@ void runRender(const RenderArgs& a) {
   writeFileAtomic(out.path("frame.json"), meta.dump(2) + "\n");
   out.commit();
 
-  std::cout << "flsim render: wrote " << out.destination().string() << " (" << frame.beams << " beams x "
-            << frame.bins << " bins, fan " << frame.width << " x " << frame.height << ")\n";
+  std::cout << "flsim render: wrote " << out.destination().string() << " (" << frame.beams << " beams x " << frame.bins
+            << " bins, fan " << frame.width << " x " << frame.height << ")\n";
   for (const auto& asset : meta["assets"])
     if (asset["visible_pixels"].get<long>() > 0)
       std::cout << "  " << asset["name"].get<std::string>() << ": " << asset["visible_pixels"] << " px\n";

@@ -31,26 +31,33 @@ void addValidateProjectionCommand(CLI::App& app) {
   cmd->callback([a] {
     const SonarConfig config = a->sonar.empty() ? SonarConfig{} : loadSonarConfig(a->sonar);
     const ProjectionValidation r = validateProjection(config, a->options);
-    std::printf("%8s %8s %9s %9s %9s %9s %7s %6s\n", "R_m", "az_deg", "exp_u", "exp_v", "meas_u", "meas_v", "err_px", "px");
+    std::printf("%8s %8s %9s %9s %9s %9s %7s %6s\n", "R_m", "az_deg", "exp_u", "exp_v", "meas_u", "meas_v", "err_px",
+                "px");
     nlohmann::json targets = nlohmann::json::array();
     for (const auto& t : r.targets) {
       std::printf("%8.3f %8.2f %9.2f %9.2f %9.2f %9.2f %7.3f %6ld\n", t.range_m, radToDeg(t.azimuth_rad),
                   t.expected_px.x(), t.expected_px.y(), t.measured_px.x(), t.measured_px.y(), t.error_px, t.pixels);
-      targets.push_back({{"range_m", t.range_m}, {"azimuth_rad", t.azimuth_rad},
+      targets.push_back({{"range_m", t.range_m},
+                         {"azimuth_rad", t.azimuth_rad},
                          {"expected_px", {t.expected_px.x(), t.expected_px.y()}},
                          {"measured_px", {t.measured_px.x(), t.measured_px.y()}},
-                         {"error_px", t.pixels ? t.error_px : -1.0}, {"pixels", t.pixels}});
+                         {"error_px", t.pixels ? t.error_px : -1.0},
+                         {"pixels", t.pixels}});
     }
     const bool pass = r.missed == 0 && r.median_error_px <= a->max_median_px && r.max_error_px <= a->max_px;
     std::printf("targets %zu  missed %ld  median %.3f px  max %.3f px  -> %s (tolerance median %.2f, max %.2f)\n",
-                r.targets.size(), r.missed, r.median_error_px, r.max_error_px, pass ? "PASS" : "FAIL",
-                a->max_median_px, a->max_px);
+                r.targets.size(), r.missed, r.median_error_px, r.max_error_px, pass ? "PASS" : "FAIL", a->max_median_px,
+                a->max_px);
     if (!a->json.empty()) {
       const nlohmann::json j = {{"targets", targets},
-                                {"summary", {{"count", r.targets.size()}, {"missed", r.missed},
-                                             {"median_error_px", r.median_error_px}, {"max_error_px", r.max_error_px},
-                                             {"tolerance_median_px", a->max_median_px}, {"tolerance_max_px", a->max_px},
-                                             {"pass", pass}}}};
+                                {"summary",
+                                 {{"count", r.targets.size()},
+                                  {"missed", r.missed},
+                                  {"median_error_px", r.median_error_px},
+                                  {"max_error_px", r.max_error_px},
+                                  {"tolerance_median_px", a->max_median_px},
+                                  {"tolerance_max_px", a->max_px},
+                                  {"pass", pass}}}};
       writeFileAtomic(a->json, j.dump(2) + "\n");
     }
     if (!pass) throw Error("validate-projection: errors above tolerance");

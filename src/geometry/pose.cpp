@@ -14,8 +14,7 @@ double wrapAngle(double a) {
 
 Isometry3 Pose3::toIsometry() const {
   Isometry3 X = Isometry3::Identity();
-  X.linear() = (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) *
-                Eigen::AngleAxisd(pitch, Vector3::UnitY()) *
+  X.linear() = (Eigen::AngleAxisd(yaw, Vector3::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3::UnitY()) *
                 Eigen::AngleAxisd(roll, Vector3::UnitX()))
                    .toRotationMatrix();
   X.translation() = Vector3(x, y, z);
@@ -35,8 +34,8 @@ Pose3 Pose3::fromIsometry(const Isometry3& X) {
 }
 
 bool Pose3::isFinite() const {
-  return std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(roll) &&
-         std::isfinite(pitch) && std::isfinite(yaw);
+  return std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(roll) && std::isfinite(pitch) &&
+         std::isfinite(yaw);
 }
 
 Pose2 Pose2::operator*(const Pose2& o) const {

@@ -28,16 +28,14 @@ Eigen::Vector3f TriangleMesh::max() const {
 TriangleMesh loadMesh(const std::string& path, const std::string& up_axis, double scale) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": mesh file not found");
-  require(up_axis == "z" || up_axis == "y",
-          path + ": up_axis must be \"z\" or \"y\", got \"" + up_axis + "\"");
+  require(up_axis == "z" || up_axis == "y", path + ": up_axis must be \"z\" or \"y\", got \"" + up_axis + "\"");
 
   Assimp::Importer importer;
   // Keep Collada files in their own axes (we handle up_axis ourselves, uniformly for all formats).
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                aiProcess_FindDegenerates | aiProcess_ValidateDataStructure);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
+                                  aiProcess_SortByPType | aiProcess_FindDegenerates | aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw Error(path + ": cannot read mesh: " + importer.GetErrorString());
 
@@ -52,8 +50,7 @@ TriangleMesh loadMesh(const std::string& path, const std::string& up_axis, doubl
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         throw Error(path + ": vertex " + std::to_string(v) + " is not finite");
       // y-up to z-up is a +90 degree turn about x: (x, y, z) -> (x, -z, y).
-      const Eigen::Vector3f q = up_axis == "y" ? Eigen::Vector3f(p.x, -p.z, p.y)
-                                               : Eigen::Vector3f(p.x, p.y, p.z);
+      const Eigen::Vector3f q = up_axis == "y" ? Eigen::Vector3f(p.x, -p.z, p.y) : Eigen::Vector3f(p.x, p.y, p.z);
       mesh.vertices.push_back(q * s);
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {

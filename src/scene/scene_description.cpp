@@ -9,8 +9,7 @@ namespace flsim {
 void Material::validate(const std::string& where) const {
   require(reflectivity > 0.0 && reflectivity <= 1.0,
           where + ".reflectivity: must be in (0, 1], got " + formatNumber(reflectivity));
-  require(specular >= 0.0 && specular <= 1.0,
-          where + ".specular: must be in [0, 1], got " + formatNumber(specular));
+  require(specular >= 0.0 && specular <= 1.0, where + ".specular: must be in [0, 1], got " + formatNumber(specular));
   require(roughness > 0.0 && roughness <= 10.0,
           where + ".roughness: must be in (0, 10], got " + formatNumber(roughness));
 }
@@ -24,8 +23,7 @@ double WaterSpec::absorptionDbPerM(double frequency_hz, double depth_m) const {
   const double f1 = 0.78 * std::sqrt(S / 35.0) * std::exp(T / 26.0);
   const double f2 = 42.0 * std::exp(T / 17.0);
   const double boric = 0.106 * f1 * f * f / (f1 * f1 + f * f) * std::exp((ph - 8.0) / 0.56);
-  const double mgso4 =
-      0.52 * (1.0 + T / 43.0) * (S / 35.0) * f2 * f * f / (f2 * f2 + f * f) * std::exp(-z / 6.0);
+  const double mgso4 = 0.52 * (1.0 + T / 43.0) * (S / 35.0) * f2 * f * f / (f2 * f2 + f * f) * std::exp(-z / 6.0);
   const double water = 0.00049 * f * f * std::exp(-(T / 27.0 + z / 17.0));
   return (boric + mgso4 + water) * 1e-3;
 }

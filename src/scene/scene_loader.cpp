@@ -24,8 +24,7 @@ Pose3 parsePose(const YAML::Node& node, const std::string& where, double default
     if (node.size() != 4 && node.size() != 6)
       throw Error(where + ": expected [x, y, z, yaw_deg] or [x, y, z, yaw_deg, roll_deg, pitch_deg]");
     std::vector<double> v;
-    for (size_t i = 0; i < node.size(); ++i)
-      v.push_back(yamlNumber(node[i], where + "[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < node.size(); ++i) v.push_back(yamlNumber(node[i], where + "[" + std::to_string(i) + "]"));
     p.x = v[0], p.y = v[1], p.z = v[2], p.yaw = degToRad(v[3]);
     if (v.size() == 6) p.roll = degToRad(v[4]), p.pitch = degToRad(v[5]);
     return p;
@@ -58,8 +57,7 @@ Material parseMaterial(const YAML::Node& node, const std::string& where) {
 
 }  // namespace
 
-SceneDescription parseSceneDescription(const YAML::Node& root, const std::string& where,
-                                       const std::string& base_dir) {
+SceneDescription parseSceneDescription(const YAML::Node& root, const std::string& where, const std::string& base_dir) {
   SceneDescription d;
   YamlMap top(root, where);
   if (top.has("name")) top.string("name");
@@ -76,8 +74,8 @@ SceneDescription parseSceneDescription(const YAML::Node& root, const std::string
       sb.ripple_wavelength_m = r.number("wavelength_m");
       sb.ripple_direction_rad = degToRad(r.number("direction_deg", 0.0));
       sb.ripple_slope = r.number("slope", sb.ripple_slope);
-      require(sb.ripple_wavelength_m > 0.0, r.where("wavelength_m") + ": must be > 0, got " +
-                                                formatNumber(sb.ripple_wavelength_m));
+      require(sb.ripple_wavelength_m > 0.0,
+              r.where("wavelength_m") + ": must be > 0, got " + formatNumber(sb.ripple_wavelength_m));
       require(sb.ripple_slope >= 0.0 && sb.ripple_slope < 2.0,
               r.where("slope") + ": must be in [0, 2), got " + formatNumber(sb.ripple_slope));
       r.finish();
@@ -177,9 +175,8 @@ Scene loadScene(const std::string& path) {
 
 void addAsset(Scene& scene, AssetSpec spec, TriangleMesh mesh, Material material) {
   AssetModel a;
-  a.footprint_m = spec.footprint_m
-                      ? *spec.footprint_m
-                      : Vector2((mesh.max() - mesh.min()).x(), (mesh.max() - mesh.min()).y());
+  a.footprint_m =
+      spec.footprint_m ? *spec.footprint_m : Vector2((mesh.max() - mesh.min()).x(), (mesh.max() - mesh.min()).y());
   a.spec = std::move(spec);
   a.mesh = std::move(mesh);
   a.material = material;
@@ -209,8 +206,7 @@ Scene buildScene(SceneDescription d) {
     } catch (const Error& e) {
       throw Error(where + ": seabed.heightmap.file: " + e.what());
     }
-    if (img.channels() != 1)
-      throw Error(where + ": seabed.heightmap.file: " + sb.heightmap + ": must be a grey image");
+    if (img.channels() != 1) throw Error(where + ": seabed.heightmap.file: " + sb.heightmap + ": must be a grey image");
     cv::Mat hm;
     img.convertTo(hm, CV_32F, img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
     const int rows = hm.rows, cols = hm.cols;
@@ -244,8 +240,7 @@ size_t Scene::assetIndex(const std::string& name) const {
 TriangleMesh makeBoxMesh(double lx, double ly, double lz) {
   TriangleMesh m;
   const float x = static_cast<float>(lx / 2), y = static_cast<float>(ly / 2), z = static_cast<float>(lz);
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back((i & 1) ? x : -x, (i & 2) ? y : -y, (i & 4) ? z : 0.0f);
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back((i & 1) ? x : -x, (i & 2) ? y : -y, (i & 4) ? z : 0.0f);
   // Faces as quads (a, b, c, d) counter-clockwise seen from outside.
   const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {

@@ -37,7 +37,8 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
     cv::dft(gy, sy, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
     double sum2 = 0.0;
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) sum2 += sx.at<double>(j, i) * sx.at<double>(j, i) + sy.at<double>(j, i) * sy.at<double>(j, i);
+      for (int i = 0; i < n; ++i)
+        sum2 += sx.at<double>(j, i) * sx.at<double>(j, i) + sy.at<double>(j, i) * sy.at<double>(j, i);
     const double scale = spec.roughness / std::sqrt(sum2 / double(n) / double(n));
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
@@ -65,6 +66,5 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
     }
   }
 }
-
 
 }  // namespace flsim

@@ -61,10 +61,9 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
     }
 }
 
-void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict strength,
-                      const uint16_t* __restrict pid, const float* __restrict prange, uint8_t* __restrict fu8,
-                      uint16_t* __restrict fid, float* __restrict frange, float* __restrict fstrength,
-                      int block) const {
+void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict strength, const uint16_t* __restrict pid,
+                      const float* __restrict prange, uint8_t* __restrict fu8, uint16_t* __restrict fid,
+                      float* __restrict frange, float* __restrict fstrength, int block) const {
   const int32_t bins = bins_;
   const int row_begin = block * kBlockRows, row_end = std::min(height_, row_begin + kBlockRows);
   for (int v = row_begin; v < row_end; ++v) {
@@ -92,7 +91,8 @@ void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict str
   }
   // Splat: cells whose centre falls in a pixel replace its nearest-cell sample, the strongest
   // winning; cells are visited in a fixed order, so ties resolve the same way every time.
-  for (int v = row_begin; v < row_end; ++v) std::fill(fstrength + size_t(v) * width_, fstrength + size_t(v + 1) * width_, -1.0f);
+  for (int v = row_begin; v < row_end; ++v)
+    std::fill(fstrength + size_t(v) * width_, fstrength + size_t(v + 1) * width_, -1.0f);
   for (const auto& [c, p] : splat_[size_t(block)]) {
     if (pid[c] == 0 || strength[c] <= fstrength[p]) continue;
     fstrength[p] = strength[c];

@@ -18,32 +18,48 @@ nlohmann::json poseJson(const Isometry3& X) {
 
 nlohmann::json sonarConfigJson(const SonarConfig& c) {
   const SonarImaging& g = c.imaging;
-  const char* speckle = g.speckle == SpeckleModel::kOff ? "off" : g.speckle == SpeckleModel::kExponential ? "exponential" : "rayleigh";
-  nlohmann::json j = {
-      {"max_range_m", c.max_range_m},
-      {"min_range_m", c.min_range_m},
-      {"horizontal_fov_deg", radToDeg(c.horizontal_fov_rad)},
-      {"vertical_aperture_deg", radToDeg(c.vertical_aperture_rad)},
-      {"num_beams", c.num_beams},
-      {"elevation_rays", c.elevation_rays},
-      {"subbeam_rays", c.subbeam_rays},
-      {"bearing_spacing", c.bearing_spacing == BearingSpacing::kUniform ? "uniform" : "sine"},
-      {"range_resolution_m", c.range_resolution_m},
-      {"range_bins", c.numRangeBins()},
-      {"frequency_hz", c.frequency_hz},
-      {"mount", {{"x_m", c.mount_offset_m.x()}, {"y_m", c.mount_offset_m.y()}, {"z_m", c.mount_offset_m.z()},
-                 {"tilt_deg", radToDeg(c.mount_tilt_rad)}, {"yaw_deg", radToDeg(c.mount_yaw_rad)},
-                 {"roll_deg", radToDeg(c.mount_roll_rad)}}},
-      {"image", {{"width_px", c.image_width_px}, {"height_px", c.image_height_px}}},
-      {"imaging",
-       {{"incidence", g.incidence}, {"elevation_pattern", g.elevation_pattern}, {"spreading_loss", g.spreading_loss},
-        {"tvg", g.tvg}, {"tvg_spreading_exponent", g.tvg_spreading_exponent},
-        {"footprint_spreading", g.footprint_spreading}, {"max_footprint_m", g.max_footprint_m},
-        {"azimuth_leakage", g.azimuth_leakage}, {"azimuth_beamwidth_deg", radToDeg(g.azimuth_beamwidth_rad)},
-        {"sidelobe_db", g.sidelobe_db}, {"sidelobe_beams", g.sidelobe_beams}, {"speckle", speckle},
-        {"speckle_mode", g.speckle_mode == SpeckleMode::kScatterer ? "scatterer" : "frame"},
-        {"speckle_cell_m", g.speckle_cell_m}, {"noise", g.noise}, {"noise_db", g.noise_db}, {"gain_db", g.gain_db},
-        {"dynamic_range_db", g.dynamic_range_db}, {"gamma", g.gamma}}}};
+  const char* speckle = g.speckle == SpeckleModel::kOff           ? "off"
+                        : g.speckle == SpeckleModel::kExponential ? "exponential"
+                                                                  : "rayleigh";
+  nlohmann::json j = {{"max_range_m", c.max_range_m},
+                      {"min_range_m", c.min_range_m},
+                      {"horizontal_fov_deg", radToDeg(c.horizontal_fov_rad)},
+                      {"vertical_aperture_deg", radToDeg(c.vertical_aperture_rad)},
+                      {"num_beams", c.num_beams},
+                      {"elevation_rays", c.elevation_rays},
+                      {"subbeam_rays", c.subbeam_rays},
+                      {"bearing_spacing", c.bearing_spacing == BearingSpacing::kUniform ? "uniform" : "sine"},
+                      {"range_resolution_m", c.range_resolution_m},
+                      {"range_bins", c.numRangeBins()},
+                      {"frequency_hz", c.frequency_hz},
+                      {"mount",
+                       {{"x_m", c.mount_offset_m.x()},
+                        {"y_m", c.mount_offset_m.y()},
+                        {"z_m", c.mount_offset_m.z()},
+                        {"tilt_deg", radToDeg(c.mount_tilt_rad)},
+                        {"yaw_deg", radToDeg(c.mount_yaw_rad)},
+                        {"roll_deg", radToDeg(c.mount_roll_rad)}}},
+                      {"image", {{"width_px", c.image_width_px}, {"height_px", c.image_height_px}}},
+                      {"imaging",
+                       {{"incidence", g.incidence},
+                        {"elevation_pattern", g.elevation_pattern},
+                        {"spreading_loss", g.spreading_loss},
+                        {"tvg", g.tvg},
+                        {"tvg_spreading_exponent", g.tvg_spreading_exponent},
+                        {"footprint_spreading", g.footprint_spreading},
+                        {"max_footprint_m", g.max_footprint_m},
+                        {"azimuth_leakage", g.azimuth_leakage},
+                        {"azimuth_beamwidth_deg", radToDeg(g.azimuth_beamwidth_rad)},
+                        {"sidelobe_db", g.sidelobe_db},
+                        {"sidelobe_beams", g.sidelobe_beams},
+                        {"speckle", speckle},
+                        {"speckle_mode", g.speckle_mode == SpeckleMode::kScatterer ? "scatterer" : "frame"},
+                        {"speckle_cell_m", g.speckle_cell_m},
+                        {"noise", g.noise},
+                        {"noise_db", g.noise_db},
+                        {"gain_db", g.gain_db},
+                        {"dynamic_range_db", g.dynamic_range_db},
+                        {"gamma", g.gamma}}}};
   if (!c.bearings_rad.empty()) {
     nlohmann::json b = nlohmann::json::array();
     for (double x : c.bearings_rad) b.push_back(radToDeg(x));
@@ -77,7 +93,9 @@ static cv::Mat polarDisplay(const std::vector<T>& src, const SonarFrame& f, int 
   return m;
 }
 
-cv::Mat polarImage(const SonarFrame& f) { return polarDisplay(f.polar_u8, f, CV_8UC1); }
+cv::Mat polarImage(const SonarFrame& f) {
+  return polarDisplay(f.polar_u8, f, CV_8UC1);
+}
 
 long countInstancePixels(const SonarFrame& f, uint16_t id) {
   long n = 0;
@@ -97,8 +115,8 @@ void writeFrameFiles(const SonarFrame& f, StagedOutput& out, const PngOptions& p
   writeNpy(out.path("fan_range.npy"), f.fan_range.data(), size_t(f.height), size_t(f.width));
 }
 
-nlohmann::json frameJson(const Scene& scene, const SonarRenderer& renderer, const SonarFrame& f,
-                         const Isometry3& X_MB, const Isometry3& X_MS, uint64_t seed) {
+nlohmann::json frameJson(const Scene& scene, const SonarRenderer& renderer, const SonarFrame& f, const Isometry3& X_MB,
+                         const Isometry3& X_MS, uint64_t seed) {
   nlohmann::json assets = nlohmann::json::array();
   for (size_t j = 0; j < scene.assets.size(); ++j) {
     const AssetModel& a = scene.assets[j];
@@ -118,8 +136,9 @@ nlohmann::json frameJson(const Scene& scene, const SonarRenderer& renderer, cons
           {"sonar_config", sonarConfigJson(renderer.config())},
           {"absorption_db_per_m", renderer.absorptionDbPerM()},
           {"bearings_rad", bearings},
-          {"polar_layout", "npy arrays are [beam][bin], beams in ascending bearing (starboard first), bin k centred "
-                           "on (k + 0.5) * range_resolution_m; polar.png shows far range at the top and port on the left"},
+          {"polar_layout",
+           "npy arrays are [beam][bin], beams in ascending bearing (starboard first), bin k centred "
+           "on (k + 0.5) * range_resolution_m; polar.png shows far range at the top and port on the left"},
           {"instance_ids", "0 no echo, 1 seabed, 2 + j asset j (scene order)"},
           {"assets", assets}};
 }

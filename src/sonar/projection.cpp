@@ -77,8 +77,7 @@ void Obb::updateCorners() {
   corners = {center + a + b, center - a + b, center - a - b, center + a - b};
 }
 
-Obb projectObb(const Isometry3& X_MS, const Isometry3& X_MA, const Vector2& footprint_m,
-               const ProjectionModel& model) {
+Obb projectObb(const Isometry3& X_MS, const Isometry3& X_MA, const Vector2& footprint_m, const ProjectionModel& model) {
   const Isometry3 X_SA = X_MS.inverse(Eigen::Isometry) * X_MA;
   const Vector3 p = X_SA.translation();
   Obb obb;

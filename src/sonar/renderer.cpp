@@ -25,8 +25,7 @@ double aperturePattern(double angle, double width) {
 
 }  // namespace
 
-SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water,
-                             double depth_m)
+SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water, double depth_m)
     : scene_(scene), config_(config) {
   config_.validate();
   projection_ = ProjectionModel(config_);
@@ -44,10 +43,14 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   dphi_ = float(ap / E);
   for (int b = 0; b < B; ++b) {
     double width;
-    if (B == 1) width = config_.horizontal_fov_rad;
-    else if (b == 0) width = bearings_[1] - bearings_[0];
-    else if (b == B - 1) width = bearings_[size_t(B) - 1] - bearings_[size_t(B) - 2];
-    else width = 0.5 * (bearings_[size_t(b) + 1] - bearings_[size_t(b) - 1]);
+    if (B == 1)
+      width = config_.horizontal_fov_rad;
+    else if (b == 0)
+      width = bearings_[1] - bearings_[0];
+    else if (b == B - 1)
+      width = bearings_[size_t(B) - 1] - bearings_[size_t(B) - 2];
+    else
+      width = 0.5 * (bearings_[size_t(b) + 1] - bearings_[size_t(b) - 1]);
     beam_dtheta_[size_t(b)] = float(width / S);
     for (int s = 0; s < S; ++s) {
       const double theta = bearings_[size_t(b)] + ((s + 0.5) / S - 0.5) * width;
@@ -244,9 +247,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       // The scatterer key: a hash of the map-frame cell the ray hit (static scene -> static
       // speckle), or of the frame and ray in per-frame mode.
       h.key = uint32_t(im.speckle_mode == SpeckleMode::kScatterer
-                           ? hashKeys(seed, geom, hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
-                                                           uint64_t(int64_t(std::floor(py * inv_cell))),
-                                                           uint64_t(int64_t(std::floor(pz * inv_cell)))))
+                           ? hashKeys(seed, geom,
+                                      hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
+                                               uint64_t(int64_t(std::floor(py * inv_cell))),
+                                               uint64_t(int64_t(std::floor(pz * inv_cell)))))
                            : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r)));
     }
     h.instance = surf.instance_id;
@@ -266,8 +270,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       const BeamHit& n = hits[size_t(r + side)];
       if (n.geom == h.geom) continue;
       const float limit = n.geom < 0 ? h.t + max_fp : 0.5f * (h.t + n.t);
-      if (limit > h.t) hi = std::min(hi, std::max(limit, h.t));
-      else lo = std::max(lo, std::min(limit, h.t));
+      if (limit > h.t)
+        hi = std::min(hi, std::max(limit, h.t));
+      else
+        lo = std::max(lo, std::min(limit, h.t));
     }
     float blo = lo * inv_res, bhi = hi * inv_res;
     if (bhi - blo < 1.0f) {  // narrower than a bin: a one-bin box, i.e. linear interpolation

@@ -7,8 +7,7 @@
 namespace flsim {
 namespace {
 
-void check(bool ok, const std::string& where, const std::string& field, const std::string& rule,
-           double value) {
+void check(bool ok, const std::string& where, const std::string& field, const std::string& rule, double value) {
   if (!ok) throw Error(where + "." + field + ": " + rule + ", got " + formatNumber(value));
 }
 
@@ -22,17 +21,16 @@ void SonarConfig::validate(const std::string& w) const {
         min_range_m);
   check(std::isfinite(horizontal_fov_rad) && horizontal_fov_rad > 0.0 && horizontal_fov_rad < kPi, w,
         "horizontal_fov_deg", "must be in (0, 180)", radToDeg(horizontal_fov_rad));
-  check(std::isfinite(vertical_aperture_rad) && vertical_aperture_rad > 0.0 && vertical_aperture_rad < kPi / 2,
-        w, "vertical_aperture_deg", "must be in (0, 90)", radToDeg(vertical_aperture_rad));
+  check(std::isfinite(vertical_aperture_rad) && vertical_aperture_rad > 0.0 && vertical_aperture_rad < kPi / 2, w,
+        "vertical_aperture_deg", "must be in (0, 90)", radToDeg(vertical_aperture_rad));
   check(num_beams >= 1 && num_beams <= 4096, w, "num_beams", "must be in [1, 4096]", num_beams);
-  check(elevation_rays >= 1 && elevation_rays <= 4096, w, "elevation_rays", "must be in [1, 4096]",
-        elevation_rays);
+  check(elevation_rays >= 1 && elevation_rays <= 4096, w, "elevation_rays", "must be in [1, 4096]", elevation_rays);
   check(subbeam_rays >= 1 && subbeam_rays <= 64, w, "subbeam_rays", "must be in [1, 64]", subbeam_rays);
   check(raysPerFrame() <= 16'777'216, w, "elevation_rays", "beams x elevation x sub-beam rays must be <= 2^24",
         double(raysPerFrame()));
   if (!bearings_rad.empty()) {
-    check(int(bearings_rad.size()) == num_beams, w, "bearings_deg", "needs one bearing per beam (" +
-          std::to_string(num_beams) + ")", double(bearings_rad.size()));
+    check(int(bearings_rad.size()) == num_beams, w, "bearings_deg",
+          "needs one bearing per beam (" + std::to_string(num_beams) + ")", double(bearings_rad.size()));
     for (size_t i = 0; i < bearings_rad.size(); ++i) {
       const double b = bearings_rad[i];
       check(std::isfinite(b) && std::abs(b) <= horizontal_fov_rad / 2 + 1e-9, w,
@@ -43,8 +41,8 @@ void SonarConfig::validate(const std::string& w) const {
   }
   check(std::isfinite(range_resolution_m) && range_resolution_m > 0.0, w, "range_resolution_m", "must be > 0",
         range_resolution_m);
-  check(max_range_m / range_resolution_m <= 16384.0, w, "range_resolution_m",
-        "gives more than 16384 range bins", range_resolution_m);
+  check(max_range_m / range_resolution_m <= 16384.0, w, "range_resolution_m", "gives more than 16384 range bins",
+        range_resolution_m);
   check(std::isfinite(frequency_hz) && frequency_hz >= 1e3 && frequency_hz <= 1e7, w, "frequency_hz",
         "must be in [1e3, 1e7]", frequency_hz);
   for (int i = 0; i < 3; ++i)
@@ -54,16 +52,15 @@ void SonarConfig::validate(const std::string& w) const {
         "must be in (-90, 90)", radToDeg(mount_tilt_rad));
   check(std::isfinite(mount_yaw_rad), w, "mount.yaw_deg", "must be finite", mount_yaw_rad);
   check(std::isfinite(mount_roll_rad), w, "mount.roll_deg", "must be finite", mount_roll_rad);
-  check(image_width_px >= 16 && image_width_px <= 8192, w, "image.width_px", "must be in [16, 8192]",
-        image_width_px);
+  check(image_width_px >= 16 && image_width_px <= 8192, w, "image.width_px", "must be in [16, 8192]", image_width_px);
   check(image_height_px >= 16 && image_height_px <= 8192, w, "image.height_px", "must be in [16, 8192]",
         image_height_px);
 
   const SonarImaging& im = imaging;
   const std::string wi = w + ".imaging";
-  check(std::isfinite(im.tvg_spreading_exponent) && im.tvg_spreading_exponent >= 0.0 &&
-            im.tvg_spreading_exponent <= 6.0,
-        wi, "tvg_spreading_exponent", "must be in [0, 6]", im.tvg_spreading_exponent);
+  check(
+      std::isfinite(im.tvg_spreading_exponent) && im.tvg_spreading_exponent >= 0.0 && im.tvg_spreading_exponent <= 6.0,
+      wi, "tvg_spreading_exponent", "must be in [0, 6]", im.tvg_spreading_exponent);
   check(std::isfinite(im.max_footprint_m) && im.max_footprint_m > 0.0, wi, "max_footprint_m", "must be > 0",
         im.max_footprint_m);
   check(std::isfinite(im.azimuth_beamwidth_rad) && im.azimuth_beamwidth_rad > 0.0 &&
@@ -74,13 +71,11 @@ void SonarConfig::validate(const std::string& w) const {
         im.sidelobe_beams);
   check(std::isfinite(im.speckle_cell_m) && im.speckle_cell_m > 0.0, wi, "speckle_cell_m", "must be > 0",
         im.speckle_cell_m);
-  check(std::isfinite(im.noise_db) && im.noise_db < 100.0, wi, "noise_db", "must be finite and < 100",
-        im.noise_db);
+  check(std::isfinite(im.noise_db) && im.noise_db < 100.0, wi, "noise_db", "must be finite and < 100", im.noise_db);
   check(std::isfinite(im.gain_db) && std::abs(im.gain_db) < 300.0, wi, "gain_db", "must be finite", im.gain_db);
   check(std::isfinite(im.dynamic_range_db) && im.dynamic_range_db > 0.0 && im.dynamic_range_db <= 200.0, wi,
         "dynamic_range_db", "must be in (0, 200]", im.dynamic_range_db);
-  check(std::isfinite(im.gamma) && im.gamma > 0.0 && im.gamma <= 10.0, wi, "gamma", "must be in (0, 10]",
-        im.gamma);
+  check(std::isfinite(im.gamma) && im.gamma > 0.0 && im.gamma <= 10.0, wi, "gamma", "must be in (0, 10]", im.gamma);
 }
 
 std::vector<double> SonarConfig::bearings() const {

@@ -44,8 +44,10 @@ ProjectionValidation validateProjection(const SonarConfig& base, const Projectio
       t.azimuth_rad = th;
       t.expected_px = polarToPixel(model, R - 0.75 * opt.sphere_radius_m, th);
       double sw = 0.0, su = 0.0, sv = 0.0;
-      const int u0 = std::max(0, int(t.expected_px.x() - opt.window_px)), u1 = std::min(frame.width, int(t.expected_px.x() + opt.window_px) + 1);
-      const int v0 = std::max(0, int(t.expected_px.y() - opt.window_px)), v1 = std::min(frame.height, int(t.expected_px.y() + opt.window_px) + 1);
+      const int u0 = std::max(0, int(t.expected_px.x() - opt.window_px)),
+                u1 = std::min(frame.width, int(t.expected_px.x() + opt.window_px) + 1);
+      const int v0 = std::max(0, int(t.expected_px.y() - opt.window_px)),
+                v1 = std::min(frame.height, int(t.expected_px.y() + opt.window_px) + 1);
       for (int v = v0; v < v1; ++v)
         for (int u = u0; u < u1; ++u) {
           const Vector2 c(u + 0.5, v + 0.5);

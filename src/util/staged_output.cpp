@@ -13,7 +13,9 @@ namespace fs = std::filesystem;
 namespace flsim {
 namespace {
 
-std::string systemError(const std::error_code& ec) { return ec.message(); }
+std::string systemError(const std::error_code& ec) {
+  return ec.message();
+}
 
 }  // namespace
 
@@ -41,7 +43,7 @@ StagedOutput::StagedOutput(fs::path out_dir) : out_dir_(std::move(out_dir)) {
 
   const std::string tag = ".flsim-staging-" + std::to_string(::getpid());
   staging_ = fs::is_directory(out_dir_, ec) ? out_dir_ / tag
-                                             : out_dir_.parent_path() / ("." + out_dir_.filename().string() + tag);
+                                            : out_dir_.parent_path() / ("." + out_dir_.filename().string() + tag);
   fs::remove_all(staging_, ec);
   if (!fs::create_directories(staging_, ec)) {
     const std::string why = ec ? systemError(ec) : "unknown error";

@@ -12,20 +12,21 @@ YAML::Node loadYamlFile(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw Error(path + ": cannot open file");
   } catch (const YAML::Exception& e) {
-    throw Error(path + ": line " + std::to_string(e.mark.line + 1) + ", column " +
-                std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw Error(path + ": line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1) +
+                ": " + e.msg);
   }
 }
 
-YamlMap::YamlMap(const YAML::Node& node, std::string context)
-    : node_(node), context_(std::move(context)) {
+YamlMap::YamlMap(const YAML::Node& node, std::string context) : node_(node), context_(std::move(context)) {
   if (!node_.IsMap()) {
     const bool file_level = !context_.empty() && context_.back() == ':';
     throw Error(context_ + (file_level ? " " : ": ") + "expected a mapping of keys to values");
   }
 }
 
-bool YamlMap::has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+bool YamlMap::has(const std::string& key) const {
+  return static_cast<bool>(node_[key]);
+}
 
 std::string YamlMap::where(const std::string& key) const {
   const bool file_level = !context_.empty() && context_.back() == ':';
@@ -90,11 +91,9 @@ std::vector<double> YamlMap::numbers(const std::string& key, size_t size) {
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) throw Error(where(key) + ": expected a list of numbers");
   if (size > 0 && n.size() != size)
-    throw Error(where(key) + ": expected " + std::to_string(size) + " numbers, got " +
-                std::to_string(n.size()));
+    throw Error(where(key) + ": expected " + std::to_string(size) + " numbers, got " + std::to_string(n.size()));
   std::vector<double> out;
-  for (size_t i = 0; i < n.size(); ++i)
-    out.push_back(yamlNumber(n[i], where(key) + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < n.size(); ++i) out.push_back(yamlNumber(n[i], where(key) + "[" + std::to_string(i) + "]"));
   return out;
 }
 

@@ -121,9 +121,8 @@ TEST(WrapAngle, RandomValuesStayInRangeAndKeepDirection) {
 TEST(WrapAngle, EdgeValuesJustBelowMinusPiStayBelowPi) {
   // One ulp below -pi (and a few ulps around +-pi) must still land in [-pi, pi).
   const double inf = std::numeric_limits<double>::infinity();
-  const double edges[] = {std::nextafter(-kPi, -inf), std::nextafter(kPi, inf), std::nextafter(kPi, -inf),
-                          std::nextafter(-kPi, inf), std::nextafter(3.0 * kPi, inf),
-                          std::nextafter(-3.0 * kPi, -inf)};
+  const double edges[] = {std::nextafter(-kPi, -inf), std::nextafter(kPi, inf),       std::nextafter(kPi, -inf),
+                          std::nextafter(-kPi, inf),  std::nextafter(3.0 * kPi, inf), std::nextafter(-3.0 * kPi, -inf)};
   for (double a : edges) {
     const double w = wrapAngle(a);
     EXPECT_GE(w, -kPi) << a;

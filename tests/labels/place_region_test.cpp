@@ -26,10 +26,10 @@ Scene sceneWithAssets(int n) {
 
 TEST(PlaceRegion, QuadrantsFaceTheAssetSides) {
   const Isometry3 A = assetAt(5, -3, 0);
-  EXPECT_EQ(placeRegion(Vector3(15, -3, 2), A), 0);   // in front of +x
-  EXPECT_EQ(placeRegion(Vector3(5, 7, 2), A), 1);     // +y side
-  EXPECT_EQ(placeRegion(Vector3(-5, -3, 2), A), 2);   // -x side
-  EXPECT_EQ(placeRegion(Vector3(5, -13, 2), A), 3);   // -y side
+  EXPECT_EQ(placeRegion(Vector3(15, -3, 2), A), 0);  // in front of +x
+  EXPECT_EQ(placeRegion(Vector3(5, 7, 2), A), 1);    // +y side
+  EXPECT_EQ(placeRegion(Vector3(-5, -3, 2), A), 2);  // -x side
+  EXPECT_EQ(placeRegion(Vector3(5, -13, 2), A), 3);  // -y side
   // Boundaries: theta* = 45 deg starts region 1; just below it is region 0.
   EXPECT_EQ(placeRegion2(5 + 10, -3 + 10.0001, A), 1);
   EXPECT_EQ(placeRegion2(5 + 10, -3 + 9.9999, A), 0);

@@ -18,7 +18,9 @@ namespace {
 
 const std::string kBoxMesh = std::string(FLSIM_SOURCE_DIR) + "/tests/fixtures/meshes/box.obj";
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 TEST(LoadScene, Plant) {
   const Scene s = loadScene(std::string(FLSIM_SOURCE_DIR) + "/scenes/plant.yaml");
@@ -41,7 +43,7 @@ TEST(LoadScene, Plant) {
     EXPECT_DOUBLE_EQ(a.spec.pose.x, xs[j]);
     EXPECT_DOUBLE_EQ(a.spec.pose.y, ys[j]);
     EXPECT_NEAR(a.spec.pose.yaw, yaws_deg[j] * kPi / 180.0, 1e-12);  // radians inside
-    EXPECT_DOUBLE_EQ(a.spec.pose.z, -30.0);  // defaults to the seabed
+    EXPECT_DOUBLE_EQ(a.spec.pose.z, -30.0);                          // defaults to the seabed
     EXPECT_DOUBLE_EQ(a.spec.pose.roll, 0.0);
     EXPECT_DOUBLE_EQ(a.spec.pose.pitch, 0.0);
     EXPECT_NEAR(a.pose().translation().z(), -30.0, 1e-12);
@@ -51,7 +53,7 @@ TEST(LoadScene, Plant) {
   EXPECT_NEAR(s.description.seabed.ripple_direction_rad, 35.0 * kPi / 180.0, 1e-12);
   EXPECT_EQ(s.description.seabed.texture_seed, 7u);
   EXPECT_EQ(s.description.materials.size(), 3u);
-  EXPECT_DOUBLE_EQ(s.assets[0].material.reflectivity, 0.9);  // steel
+  EXPECT_DOUBLE_EQ(s.assets[0].material.reflectivity, 0.9);   // steel
   EXPECT_DOUBLE_EQ(s.assets[2].material.reflectivity, 0.55);  // grp
   EXPECT_THROW(s.assetIndex("nothing"), Error);
 }
@@ -109,10 +111,10 @@ TEST_F(BadScene, AssetZDefaultsToMinusDepthRegardlessOfKeyOrder) {
 
 TEST_F(BadScene, ExplicitZScaleFootprintAndRelativeMesh) {
   fs::copy_file(kBoxMesh, dir_ / "local_box.obj");
-  const Scene s = loadScene(write(
-      "assets:\n"
-      "  - {name: a, mesh: local_box.obj, pose: {x: 0, y: 0, z: -3.5}, scale: 2}\n"
-      "  - {name: b, mesh: local_box.obj, pose: [1, 2, -4, 45], footprint_m: [7, 3]}\n"));
+  const Scene s =
+      loadScene(write("assets:\n"
+                      "  - {name: a, mesh: local_box.obj, pose: {x: 0, y: 0, z: -3.5}, scale: 2}\n"
+                      "  - {name: b, mesh: local_box.obj, pose: [1, 2, -4, 45], footprint_m: [7, 3]}\n"));
   ASSERT_EQ(s.assets.size(), 2u);
   EXPECT_DOUBLE_EQ(s.assets[0].spec.pose.z, -3.5);
   EXPECT_NEAR(s.assets[0].footprint_m.x(), 4.0, 1e-5);  // scaled mesh extent

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "flsim/util/fast_math.h"
 #include "flsim/sonar/validate_projection.h"
+#include "flsim/util/fast_math.h"
 
 namespace flsim {
 namespace {
@@ -60,7 +60,8 @@ double meanSeabedIntensity(const SonarFrame& f, double r0, double r1, double res
 
 TEST(FastMath, Log2AccurateToTenThousandth) {
   double worst = 0.0;
-  for (float x = 1e-20f; x < 1e20f; x *= 1.37f) worst = std::max(worst, std::abs(double(fastLog2(x)) - std::log2(double(x))));
+  for (float x = 1e-20f; x < 1e20f; x *= 1.37f)
+    worst = std::max(worst, std::abs(double(fastLog2(x)) - std::log2(double(x))));
   EXPECT_LT(worst, 1e-4);
 }
 
@@ -133,7 +134,7 @@ TEST(Renderer, ShadowFallsBehindTheAsset) {
   SonarFrame f;
   r.render(sonarPose(c), 1, 0, f);
   const double res = c.range_resolution_m;
-  const int centre = c.num_beams / 2;                         // straight ahead, through the box
+  const int centre = c.num_beams / 2;  // straight ahead, through the box
   const int side = centre + int(degToRad(30.0) / (c.horizontal_fov_rad / c.num_beams));  // 30 deg to port
   auto seabedBins = [&](int beam, double r0, double r1) {
     int n = 0;
@@ -145,7 +146,8 @@ TEST(Renderer, ShadowFallsBehindTheAsset) {
   EXPECT_GT(seabedBins(side, 11.5, 19.5), int(0.9 * 8.0 / res));
   // And the box itself is there, in front of the shadow.
   int box = 0;
-  for (int k = int(9.0 / res); k < int(11.0 / res); ++k) box += f.polar_instance[f.polarIndex(centre, k)] == assetInstance(0);
+  for (int k = int(9.0 / res); k < int(11.0 / res); ++k)
+    box += f.polar_instance[f.polarIndex(centre, k)] == assetInstance(0);
   EXPECT_GT(box, 3);
 }
 

@@ -15,7 +15,9 @@
 namespace flsim {
 namespace {
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 template <typename F>
 std::string errorOf(F&& f) {
@@ -66,7 +68,8 @@ TEST(SonarConfig, ImpossibleValuesNameTheField) {
       {"num_beams 0", [](SonarConfig& c) { c.num_beams = 0; }, {"sonar.num_beams", "0"}},
       {"nan max range", [nan](SonarConfig& c) { c.max_range_m = nan; }, {"sonar.max_range_m", "nan"}},
       {"negative max range", [](SonarConfig& c) { c.max_range_m = -5.0; }, {"sonar.max_range_m", "-5"}},
-      {"negative range resolution", [](SonarConfig& c) { c.range_resolution_m = -0.01; },
+      {"negative range resolution",
+       [](SonarConfig& c) { c.range_resolution_m = -0.01; },
        {"sonar.range_resolution_m", "-0.01"}},
       {"bearings not ascending",
        [](SonarConfig& c) {
@@ -92,8 +95,7 @@ TEST(SonarConfig, ImpossibleValuesNameTheField) {
       {"elevation rays 0", [](SonarConfig& c) { c.elevation_rays = 0; }, {"sonar.elevation_rays"}},
       {"frequency nan", [nan](SonarConfig& c) { c.frequency_hz = nan; }, {"sonar.frequency_hz"}},
       {"tilt 90", [](SonarConfig& c) { c.mount_tilt_rad = kPi / 2; }, {"sonar.mount.tilt_deg"}},
-      {"dynamic range 0", [](SonarConfig& c) { c.imaging.dynamic_range_db = 0.0; },
-       {"sonar.imaging.dynamic_range_db"}},
+      {"dynamic range 0", [](SonarConfig& c) { c.imaging.dynamic_range_db = 0.0; }, {"sonar.imaging.dynamic_range_db"}},
   };
   for (const Case& k : cases) {
     const std::string msg = validateError(k.edit);
@@ -196,8 +198,7 @@ TEST(ParseSonarConfig, ReadsKeysOverDefaults) {
 }
 
 TEST(ParseSonarConfig, GeminiFileEqualsDefaults) {
-  const SonarConfig c =
-      loadSonarConfig(std::string(FLSIM_SOURCE_DIR) + "/scenes/gemini720i.yaml");
+  const SonarConfig c = loadSonarConfig(std::string(FLSIM_SOURCE_DIR) + "/scenes/gemini720i.yaml");
   const SonarConfig d;
   EXPECT_DOUBLE_EQ(c.max_range_m, d.max_range_m);
   EXPECT_DOUBLE_EQ(c.min_range_m, d.min_range_m);
@@ -211,8 +212,7 @@ TEST(ParseSonarConfig, GeminiFileEqualsDefaults) {
 }
 
 TEST(ParseSonarConfig, ExplicitBearingsInDegrees) {
-  const SonarConfig c =
-      parseSonarConfig(YAML::Load("num_beams: 3\nbearings_deg: [-10, 0, 10]\n"), "s.yaml: sonar");
+  const SonarConfig c = parseSonarConfig(YAML::Load("num_beams: 3\nbearings_deg: [-10, 0, 10]\n"), "s.yaml: sonar");
   ASSERT_EQ(c.bearings().size(), 3u);
   EXPECT_NEAR(c.bearings()[0], degToRad(-10.0), 1e-12);
   EXPECT_NEAR(c.bearings()[2], degToRad(10.0), 1e-12);

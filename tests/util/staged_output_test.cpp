@@ -46,8 +46,7 @@ class StagedOutputTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    base_ = fs::path(::testing::TempDir()) /
-            ("flsim_staged_" + std::to_string(::getpid()) + "_" + info->name());
+    base_ = fs::path(::testing::TempDir()) / ("flsim_staged_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(base_);
     fs::create_directories(base_);
     writeText(base_ / "marker.txt", "x");  // the parent is not empty

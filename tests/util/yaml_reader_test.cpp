@@ -26,7 +26,9 @@ std::string errorOf(F&& f) {
   return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 TEST(YamlMap, ReadsNumbersStringsAndDefaults) {
   YamlMap m(YAML::Load("a: 1.5\nb: hello\nc: [1, 2, 3]\nd: true\n"), "test.yaml: sonar");

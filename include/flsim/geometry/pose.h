@@ -12,8 +12,12 @@ using Vector3 = Eigen::Vector3d;
 using Vector2 = Eigen::Vector2d;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
-constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
+constexpr double degToRad(double deg) {
+  return deg * kPi / 180.0;
+}
+constexpr double radToDeg(double rad) {
+  return rad * 180.0 / kPi;
+}
 
 /// Wraps an angle to [-pi, pi).
 double wrapAngle(double angle_rad);

@@ -13,11 +13,19 @@
 namespace flsim {
 
 constexpr int kNoneClass = 0;
-constexpr int regionClassId(size_t asset, int region) { return 1 + 4 * int(asset) + region; }
-constexpr int numRegionClasses(size_t assets) { return 1 + 4 * int(assets); }
+constexpr int regionClassId(size_t asset, int region) {
+  return 1 + 4 * int(asset) + region;
+}
+constexpr int numRegionClasses(size_t assets) {
+  return 1 + 4 * int(assets);
+}
 /// Asset index of a region class (class >= 1).
-constexpr size_t regionClassAsset(int class_id) { return size_t((class_id - 1) / 4); }
-constexpr int regionClassRegion(int class_id) { return (class_id - 1) % 4; }
+constexpr size_t regionClassAsset(int class_id) {
+  return size_t((class_id - 1) / 4);
+}
+constexpr int regionClassRegion(int class_id) {
+  return (class_id - 1) % 4;
+}
 
 /// Region 0..3 of a sonar at map position `p_M` around the asset at X_MA.
 int placeRegion(const Vector3& p_M, const Isometry3& X_MA);
@@ -36,7 +44,7 @@ std::vector<std::string> regionClassNames(const Scene& scene);
 /// The region class of a rendered frame. The rule: among assets with at least `min_pixels`
 /// echo pixels in the frame (`pixels[j]`) whose origin lies within `max_range_m` of the sonar,
 /// the one with the most pixels names the class (ties: lower index); none visible -> class 0.
-int regionClassOfFrame(const Scene& scene, const Isometry3& X_MS, const std::vector<long>& pixels,
-                       long min_pixels, double max_range_m);
+int regionClassOfFrame(const Scene& scene, const Isometry3& X_MS, const std::vector<long>& pixels, long min_pixels,
+                       double max_range_m);
 
 }  // namespace flsim

@@ -39,8 +39,7 @@ Scene loadScene(const std::string& path);
 
 /// Parses a scene description (no files are read). `where` prefixes errors; `base_dir`
 /// resolves relative mesh and heightmap paths.
-SceneDescription parseSceneDescription(const YAML::Node& root, const std::string& where,
-                                       const std::string& base_dir);
+SceneDescription parseSceneDescription(const YAML::Node& root, const std::string& where, const std::string& base_dir);
 
 /// Loads meshes and the heightmap of a description and checks cross references.
 Scene buildScene(SceneDescription description);

@@ -1,8 +1,8 @@
 #pragma once
 // Procedural seabed micro-relief, stored as a periodic table of surface slopes so the renderer
 // perturbs the seabed normal with one bilinear lookup per hit. The relief is a random-phase
-// von Karman spectrum (isotropic, periodic) plus optional sand ripples, whose wave vector is rounded to a whole number of
-// waves per period so the table tiles seamlessly; only the gradient is kept.
+// von Karman spectrum (isotropic, periodic) plus optional sand ripples, whose wave vector is rounded to a whole number
+// of waves per period so the table tiles seamlessly; only the gradient is kept.
 #include <cmath>
 #include <cstdint>
 #include <vector>

@@ -31,9 +31,8 @@ class FanRemap {
   /// cell is splatted onto the pixel holding its centre and the pixel keeps the id and range of
   /// its strongest cell (by `polar_strength`); pixels no cell centre falls in (where the polar
   /// grid is coarser than the fan) take the nearest cell.
-  void gather(const uint8_t* polar_u8, const float* polar_strength, const uint16_t* polar_id,
-              const float* polar_range, uint8_t* fan_u8, uint16_t* fan_id, float* fan_range,
-              float* fan_strength_scratch, int block) const;
+  void gather(const uint8_t* polar_u8, const float* polar_strength, const uint16_t* polar_id, const float* polar_range,
+              uint8_t* fan_u8, uint16_t* fan_id, float* fan_range, float* fan_strength_scratch, int block) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -70,8 +69,10 @@ void FanRemap::bilinear(const In* polar, Out* fan, int row_begin, int row_end) c
       const float a = float(polar[c]), b = float(polar[c + dk_[p]]);
       const float d = float(polar[c + db_[p]]), e = float(polar[c + db_[p] + dk_[p]]);
       const float val = (1 - wb) * ((1 - wk) * a + wk * b) + wb * ((1 - wk) * d + wk * e);
-      if constexpr (sizeof(Out) == 1) fan[p] = Out(val + 0.5f);
-      else fan[p] = Out(val);
+      if constexpr (sizeof(Out) == 1)
+        fan[p] = Out(val + 0.5f);
+      else
+        fan[p] = Out(val);
     }
   }
 }

@@ -34,7 +34,7 @@ long countInstancePixels(const SonarFrame& f, uint16_t instance_id);
 void writeFrameFiles(const SonarFrame& f, StagedOutput& out, const PngOptions& png = {});
 
 /// frame.json content of `flsim render`.
-nlohmann::json frameJson(const Scene& scene, const SonarRenderer& renderer, const SonarFrame& f,
-                         const Isometry3& X_MB, const Isometry3& X_MS, uint64_t seed);
+nlohmann::json frameJson(const Scene& scene, const SonarRenderer& renderer, const SonarFrame& f, const Isometry3& X_MB,
+                         const Isometry3& X_MS, uint64_t seed);
 
 }  // namespace flsim

@@ -51,12 +51,12 @@ bool inFan(const ProjectionModel& m, double range, double azimuth);
 
 /// An oriented box in fan pixels.
 struct Obb {
-  Vector2 center{0.0, 0.0};  // [px] (u, v)
-  double angle{0.0};         // [rad] direction of the box's first side in the image, [-pi/2, pi/2)
-  Vector2 size{0.0, 0.0};    // [px] (w along angle, h across)
+  Vector2 center{0.0, 0.0};        // [px] (u, v)
+  double angle{0.0};               // [rad] direction of the box's first side in the image, [-pi/2, pi/2)
+  Vector2 size{0.0, 0.0};          // [px] (w along angle, h across)
   std::array<Vector2, 4> corners;  // cyclic order
-  Spherical centre_polar;    // the asset origin in S
-  bool in_view{false};       // the asset origin is inside the fan (range and azimuth)
+  Spherical centre_polar;          // the asset origin in S
+  bool in_view{false};             // the asset origin is inside the fan (range and azimuth)
 
   /// Recomputes corners from center, angle and size.
   void updateCorners();
@@ -66,8 +66,7 @@ struct Obb {
 /// asset origin in S (X_SA = X_MS^-1 X_MA); angle = image direction of the asset's x axis,
 /// modulo pi; size = footprint (x, y extents in the asset frame) scaled by the local pixel
 /// scale (the Jacobian of the projection at the origin). Allocation-free.
-Obb projectObb(const Isometry3& X_MS, const Isometry3& X_MA, const Vector2& footprint_m,
-               const ProjectionModel& model);
+Obb projectObb(const Isometry3& X_MS, const Isometry3& X_MA, const Vector2& footprint_m, const ProjectionModel& model);
 
 /// The 2 x 3 Jacobian d(u, v)/d(p_S) of projectPoint at p_S.
 Eigen::Matrix<double, 2, 3> projectionJacobian(const ProjectionModel& m, const Vector3& p_S);

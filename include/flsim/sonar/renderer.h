@@ -20,11 +20,11 @@ class SonarRenderer {
  public:
   /// One shaded ray hit of a beam (internal scratch of render()).
   struct BeamHit {
-    float t;         // [m] hit distance
-    float energy;    // echo energy after losses
-    float lo, hi;    // [m] range extent of the footprint
-    uint32_t key;    // speckle key
-    int geom;        // Embree geometry id, -1 = miss
+    float t;       // [m] hit distance
+    float energy;  // echo energy after losses
+    float lo, hi;  // [m] range extent of the footprint
+    uint32_t key;  // speckle key
+    int geom;      // Embree geometry id, -1 = miss
     uint16_t instance;
   };
 
@@ -66,19 +66,18 @@ class SonarRenderer {
 
   // Ray table, [beam][ray] with ray = sub * elevation_rays + k; directions in S.
   std::vector<float> dir_x_, dir_y_, dir_z_;
-  std::vector<float> ray_weight_;    // elevation pattern x solid angle share
+  std::vector<float> ray_weight_;          // elevation pattern x solid angle share
   std::vector<float> el_x_, el_y_, el_z_;  // unit elevation tangent, for the range footprint
   std::vector<float> az_x_, az_y_;         // unit azimuth tangent (z = 0)
-  std::vector<float> beam_dtheta_;  // [rad] azimuth extent of one sub-beam ray per beam
-  float dphi_{0.0f};                // [rad] elevation extent of one ray
+  std::vector<float> beam_dtheta_;         // [rad] azimuth extent of one sub-beam ray per beam
+  float dphi_{0.0f};                       // [rad] elevation extent of one ray
 
-  std::vector<float> loss_;  // per bin: spreading and absorption (1 when off)
-  std::vector<float> tvg_;   // per bin: time-varied gain (1 when off, 0 below min range)
+  std::vector<float> loss_;    // per bin: spreading and absorption (1 when off)
+  std::vector<float> tvg_;     // per bin: time-varied gain (1 when off, 0 below min range)
   std::vector<float> kernel_;  // azimuth main lobe taps, centred; size 2K + 1
   float sidelobe_floor_{0.0f};
   std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
   FanRemap remap_;
 };
-
 
 }  // namespace flsim

@@ -35,8 +35,8 @@ struct SonarImaging {
   // floor at sidelobe_db spread over +-sidelobe_beams beams (the arcs bright targets draw).
   bool azimuth_leakage{true};
   double azimuth_beamwidth_rad{degToRad(1.0)};  // [rad]
-  double sidelobe_db{-32.0};                     // [dB] relative to the main lobe peak
-  int sidelobe_beams{48};                        // [beams] half width of the floor
+  double sidelobe_db{-32.0};                    // [dB] relative to the main lobe peak
+  int sidelobe_beams{48};                       // [beams] half width of the floor
   // Multiplicative speckle, tied to the scatterer (a hash of its position on a cell grid) so a
   // static scene keeps its speckle and it decorrelates as the sonar moves; or new every frame.
   SpeckleModel speckle{SpeckleModel::kExponential};
@@ -47,9 +47,9 @@ struct SonarImaging {
   double noise_db{-72.0};
   // Display: 8-bit value = 255 * clamp((10 log10 I + gain_db + dynamic_range_db) /
   // dynamic_range_db, 0, 1)^gamma.
-  double gain_db{-6.0};            // [dB]
+  double gain_db{-6.0};           // [dB]
   double dynamic_range_db{40.0};  // [dB] > 0
-  double gamma{1.0};               // [-] > 0
+  double gamma{1.0};              // [-] > 0
 };
 
 /// Multibeam FLS parameters (Gemini 720i defaults, DESIGN.md).
@@ -59,10 +59,10 @@ struct SonarConfig {
   double horizontal_fov_rad{degToRad(120.0)};    // [rad], < pi
   double vertical_aperture_rad{degToRad(20.0)};  // [rad], < pi/2
   int num_beams{512};
-  int elevation_rays{64};   // rays across the vertical aperture per beam
-  int subbeam_rays{1};      // azimuth rays per beam (across one beam spacing)
+  int elevation_rays{64};  // rays across the vertical aperture per beam
+  int subbeam_rays{1};     // azimuth rays per beam (across one beam spacing)
   BearingSpacing bearing_spacing{BearingSpacing::kUniform};
-  std::vector<double> bearings_rad;  // explicit beam bearings (ascending); empty = spacing rule
+  std::vector<double> bearings_rad;         // explicit beam bearings (ascending); empty = spacing rule
   double range_resolution_m{20.0 / 512.0};  // [m] range bin size
   double frequency_hz{720e3};               // [Hz]
   // Mount X_BS: offset [m] and orientation; tilt is downward positive (pitch about +y).

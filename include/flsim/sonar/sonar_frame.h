@@ -11,7 +11,9 @@ namespace flsim {
 /// Ground-truth instance ids: 0 no echo, 1 seabed, 2 + j asset j.
 constexpr uint16_t kNoEcho = 0;
 constexpr uint16_t kSeabedInstance = 1;
-constexpr uint16_t assetInstance(size_t j) { return static_cast<uint16_t>(2 + j); }
+constexpr uint16_t assetInstance(size_t j) {
+  return static_cast<uint16_t>(2 + j);
+}
 
 struct SonarFrame {
   int beams{0}, bins{0}, width{0}, height{0};
@@ -21,12 +23,12 @@ struct SonarFrame {
   std::vector<float> polar_range;        // [m] range of that return (0 = none)
   std::vector<uint8_t> fan;
   std::vector<uint16_t> fan_instance;
-  std::vector<float> fan_range;  // [m]
+  std::vector<float> fan_range;      // [m]
   std::vector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
 
   // Scratch (kept to avoid reallocation).
-  std::vector<float> echo;  // [beam][bin] accumulated echo before leakage
-  std::vector<float> prefix;  // [(beam+1)][bin] beam-wise prefix sums for side lobes
+  std::vector<float> echo;            // [beam][bin] accumulated echo before leakage
+  std::vector<float> prefix;          // [(beam+1)][bin] beam-wise prefix sums for side lobes
   std::vector<uint32_t> speckle_key;  // [beam][bin] key of the strongest scatterer
   std::vector<float> fan_strength;    // [v][u] strength of the cell a fan pixel's id came from
 

@@ -30,8 +30,8 @@ struct ProjectionValidation {
 };
 
 struct ProjectionValidationOptions {
-  int ranges{8};          // targets along range, from min_range + 1 m to 0.95 max_range
-  int azimuths{9};        // targets across +-0.95 FoV/2
+  int ranges{8};    // targets along range, from min_range + 1 m to 0.95 max_range
+  int azimuths{9};  // targets across +-0.95 FoV/2
   double sphere_radius_m{0.02};
   int elevation_rays{256};  // elevation oversampling so a small sphere is always hit
   int subbeam_rays{8};      // azimuth oversampling, likewise

@@ -38,6 +38,8 @@ inline float exponentialFromBits(uint32_t bits) {
 }
 
 /// Key of item k in a stream: spreads consecutive k before hashing.
-inline uint32_t streamBits(uint32_t stream_key, uint32_t k) { return hash32(stream_key ^ (k * 0x9e3779b9U)); }
+inline uint32_t streamBits(uint32_t stream_key, uint32_t k) {
+  return hash32(stream_key ^ (k * 0x9e3779b9U));
+}
 
 }  // namespace flsim

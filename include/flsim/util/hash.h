@@ -15,7 +15,9 @@ constexpr uint64_t mix64(uint64_t z) {
 }
 
 /// Hash of an ordered list of keys.
-constexpr uint64_t hashKeys(uint64_t a, uint64_t b) { return mix64(a ^ mix64(b)); }
+constexpr uint64_t hashKeys(uint64_t a, uint64_t b) {
+  return mix64(a ^ mix64(b));
+}
 constexpr uint64_t hashKeys(uint64_t a, uint64_t b, uint64_t c) {
   return hashKeys(hashKeys(a, b), c);
 }
@@ -29,7 +31,9 @@ inline float uniformFromHash(uint64_t h) {
 }
 
 /// Exponential(1) variate (intensity of fully developed speckle).
-inline float exponentialFromHash(uint64_t h) { return -std::log(uniformFromHash(h)); }
+inline float exponentialFromHash(uint64_t h) {
+  return -std::log(uniformFromHash(h));
+}
 
 /// Standard normal variate (Box-Muller on two independent halves of one hash chain).
 inline float normalFromHash(uint64_t h) {

@@ -17,8 +17,7 @@ struct PngOptions {
 /// Encodes an 8- or 16-bit, 1- or 3-channel image as PNG bytes.
 std::string encodePng(const cv::Mat& image, const PngOptions& options = {});
 /// Writes a PNG atomically (temp + rename); throws Error naming the path on failure.
-void writePng(const std::filesystem::path& path, const cv::Mat& image,
-              const PngOptions& options = {});
+void writePng(const std::filesystem::path& path, const cv::Mat& image, const PngOptions& options = {});
 /// Reads an image unchanged (8/16 bit, any channels); throws Error naming the path.
 cv::Mat readImage(const std::filesystem::path& path);
 
