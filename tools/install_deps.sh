@@ -8,6 +8,7 @@ PACKAGES=(
   libembree-dev libassimp-dev libeigen3-dev libopencv-dev libtbb-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -1,0 +1,1 @@
+horizontal_fov_deg: 180

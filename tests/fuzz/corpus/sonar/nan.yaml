@@ -1,0 +1,1 @@
+mount: {tilt_deg: 10, x_m: .nan}
