@@ -22,15 +22,18 @@ namespace flsim {
 
 struct Trajectory;
 
-/// Error parameters of the INS/DVL. Defaults are a mid-grade INS with a DVL (heading about
-/// 0.1 deg, velocity bias about 0.1 % of cruise speed): dead reckoning drifts by a few tenths of
-/// a percent of the distance travelled (measured in docs/nav.md).
+/// Error parameters of the INS/DVL. Defaults model a mid-grade INS aided by a DVL: heading
+/// bias 0.15 deg with white noise 0.02 deg, DVL white noise 1 cm/s per sample and a velocity
+/// bias of 4.5 mm/s that wanders over about five minutes. A constant body-frame bias cancels
+/// over a loop that faces the asset (the body turns a full circle), so the bias must vary within
+/// a lap to give the drift such systems show: with these values dead reckoning over the shipped
+/// missions drifts 0.2-0.5 % of the distance travelled (mean ~0.3 %, measured in the tests).
 struct InsConfig {
   double velocity_noise_mps{0.01};     // [m/s] white noise std per sample, per body axis
-  double velocity_bias_mps{0.0015};    // [m/s] steady-state std of the Gauss-Markov bias, per axis
-  double velocity_bias_tau_s{600.0};   // [s] correlation time of the velocity bias, > 0
+  double velocity_bias_mps{0.0045};    // [m/s] steady-state std of the Gauss-Markov bias, per axis
+  double velocity_bias_tau_s{300.0};   // [s] correlation time of the velocity bias, > 0
   double heading_noise_rad{degToRad(0.02)};  // [rad] white noise std per sample
-  double heading_bias_rad{degToRad(0.1)};    // [rad] steady-state std of the heading bias
+  double heading_bias_rad{degToRad(0.15)};   // [rad] steady-state std of the heading bias
   double heading_bias_tau_s{1800.0};   // [s] correlation time of the heading bias, > 0
   double depth_noise_m{0.02};          // [m] depth sensor white noise std
   double altitude_noise_m{0.05};       // [m] altimeter white noise std

@@ -35,10 +35,11 @@ enum class LoopDirection { kCcw, kCw };
 struct MissionLeg {
   LegType type{LegType::kGoto};
   std::string where;  // "mission1.yaml: legs[2]" for error messages
-  // inspect: a loop around the asset's footprint expanded by standoff_m (rounded corners),
-  // yaw always pointing at the asset origin.
+  // inspect: a near-rectangular loop whose sides lie standoff_m from the asset's footprint,
+  // corners rounded with corner_radius_m, yaw always pointing at the asset origin.
   std::string asset;                           // asset name in the scene
-  double standoff_m{8.0};                      // [m] loop distance from the footprint, > 0
+  double standoff_m{8.0};                      // [m] side distance from the footprint, > 0
+  double corner_radius_m{0.0};                 // [m] in (0, standoff_m]; 0 = standoff_m / 2
   int laps{1};                                 // full loops, >= 1
   LoopDirection direction{LoopDirection::kCcw};
   // goto: straight line to target_m, yaw along the direction of travel.
@@ -60,7 +61,8 @@ struct Mission {
 
   /// Throws Error naming the field (and the file when `source` is set) for the first
   /// impossible value: non-positive rates or speeds, cruise above the speed limit, a sonar
-  /// rate that does not divide the INS rate, an inspect leg with standoff <= 0 or laps < 1.
+  /// rate that does not divide the INS rate, an inspect leg with standoff <= 0, a corner radius
+  /// outside [0, standoff] or laps < 1.
   void validate() const;
   /// INS samples between two sonar frames (ins_rate_hz / sonar_rate_hz, >= 1).
   int insSamplesPerSonarFrame() const;
@@ -72,7 +74,7 @@ struct Mission {
 ///   scene (path), start {x, y, yaw_deg}, cruise_speed_mps, ins_rate_hz, sonar_rate_hz,
 ///   altitude_m, limits {max_speed_mps, max_turn_rate_deg_s, max_accel_mps2,
 ///   max_turn_accel_deg_s2} (optional), ins {see InsConfig} (optional), legs: a list whose
-///   items are {inspect: {asset, standoff_m, laps, direction: cw|ccw}}, {goto: {x, y}} or
+///   items are {inspect: {asset, standoff_m, corner_radius_m, laps, direction: cw|ccw}}, {goto: {x, y}} or
 ///   `return`. `where` prefixes errors ("mission1.yaml:"), `base_dir` resolves `scene`.
 Mission parseMission(const YAML::Node& root, const std::string& where, const std::string& base_dir);
 

@@ -14,6 +14,7 @@
 #include <opencv2/core.hpp>
 
 #include "flsim/geometry/pose.h"
+#include "flsim/nav/stamped_pose.h"
 
 namespace flsim {
 
@@ -99,5 +100,17 @@ std::vector<Vector2> assetFootprintPolygon(const Scene& scene, size_t index);
 
 /// Adds every asset's footprint to `plot` as a grey polygon labelled with the asset name.
 void addAssetFootprints(Plot& plot, const Scene& scene);
+
+/// A line series through the poses' x, y (NaN-free input assumed).
+LineSeries poseLine(const std::vector<StampedPose>& poses, const std::string& label, Rgb color,
+                    double width_px = 2.0);
+
+/// A top-down map: equal aspect, "x [m]" / "y [m]" axes, every asset footprint, the ground truth
+/// (with a pose arrow every `arrow_spacing_m` of path and a start marker) and, when non-null,
+/// the dead reckoning dashed. The view is the truth's extent plus `margin_m` on every side
+/// (callers adding series outside it widen x_range / y_range).
+Plot trajectoryMapPlot(const Scene& scene, const std::vector<StampedPose>& truth,
+                       const std::vector<StampedPose>* dead_reckoning, const std::string& title,
+                       double arrow_spacing_m = 5.0, double margin_m = 8.0);
 
 }  // namespace flsim

@@ -4,9 +4,10 @@
 // speed, acceleration (tangential and centripetal), yaw rate and yaw acceleration within the
 // mission's limits, starting and ending every leg at rest; between legs it turns in place.
 //   - inspect: first a transit (facing the direction of travel) to the loop point nearest
-//     the vehicle, a turn in place to face the asset, then `laps` loops around the asset's
-//     footprint expanded by the standoff (straight sides, quarter-circle corners of radius
-//     standoff_m) with the yaw pointing at the asset origin; the loop closes where it began.
+//     the vehicle, a turn in place to face the asset, then `laps` loops of a rounded rectangle
+//     whose sides lie standoff_m from the asset's footprint (corners: quarter circles of radius
+//     corner_radius_m, so no point is closer than the standoff), the yaw pointing at the asset
+//     origin throughout; the loop closes where it began.
 //   - goto: turn to the target, straight line, stop.
 //   - return: goto the start position, then turn to the start yaw.
 #include <string>

@@ -1,0 +1,113 @@
+// `flsim trajectory`: a mission's ground truth (and optionally dead reckoning) as TUM or CSV,
+// and a top-down map of it.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "flsim/nav/dead_reckoning.h"
+#include "flsim/nav/ins_model.h"
+#include "flsim/nav/mission.h"
+#include "flsim/nav/plot.h"
+#include "flsim/nav/trajectory.h"
+#include "flsim/nav/trajectory_io.h"
+#include "flsim/scene/scene.h"
+#include "flsim/util/error.h"
+#include "flsim/util/image_io.h"
+#include "flsim/util/staged_output.h"
+
+namespace fs = std::filesystem;
+
+namespace flsim::cli {
+namespace {
+
+struct TrajectoryArgs {
+  std::string mission, out, dr, plot;
+  uint64_t seed{1};
+};
+
+// Fails before anything is written when a destination's folder is missing or not a folder.
+void checkDestination(const std::string& path, const std::string& flag) {
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  require(parent.empty() || fs::is_directory(parent, ec),
+          flag + ": " + path + ": folder " + parent.string() + " does not exist");
+  require(!fs::is_directory(path, ec), flag + ": " + path + ": is a directory");
+}
+
+void runTrajectory(const TrajectoryArgs& a) {
+  // Everything that can fail on input is checked before any output exists.
+  trajectoryFormatFor(a.out);
+  checkDestination(a.out, "--out");
+  if (!a.dr.empty()) {
+    trajectoryFormatFor(a.dr);
+    checkDestination(a.dr, "--dr");
+    require(fs::path(a.dr).lexically_normal() != fs::path(a.out).lexically_normal(), "--dr: same file as --out");
+  }
+  if (!a.plot.empty()) {
+    require(fs::path(a.plot).extension() == ".png", "--plot: " + a.plot + ": expected a .png file");
+    checkDestination(a.plot, "--plot");
+  }
+  const Mission mission = loadMission(a.mission);
+  const Scene scene = loadScene(mission.scene_path);
+  const Trajectory truth = generateTrajectory(mission, scene);
+  std::vector<StampedPose> dr;
+  DriftStats drift;
+  if (!a.dr.empty() || !a.plot.empty()) {
+    const std::vector<InsSample> ins = simulateIns(truth, mission.ins, a.seed, scene.seabedZ());
+    dr = deadReckon(mission.start, ins);
+    drift = measureDrift(truth, dr);
+  }
+  const std::vector<StampedPose> gt = toStampedPoses(truth);
+  cv::Mat map;
+  if (!a.plot.empty()) {
+    const std::string title = fs::path(a.mission).stem().string() + ": ground truth" +
+                              (a.dr.empty() ? std::string() : " and dead reckoning (seed " + std::to_string(a.seed) + ")");
+    map = renderPlot(trajectoryMapPlot(scene, gt, a.dr.empty() ? nullptr : &dr, title));
+  }
+
+  // Write; on failure remove what this run created so no partial set is left.
+  std::vector<std::string> written;
+  try {
+    writeTrajectoryFile(a.out, truth);
+    written.push_back(a.out);
+    if (!a.dr.empty()) writePoseFile(a.dr, dr), written.push_back(a.dr);
+    if (!a.plot.empty()) writePng(a.plot, map, PngOptions{6, false}), written.push_back(a.plot);
+  } catch (...) {
+    std::error_code ec;
+    for (const std::string& w : written) fs::remove(w, ec);
+    throw;
+  }
+
+  double max_speed = 0.0, max_rate = 0.0;
+  for (const TrajectorySample& s : truth.samples) {
+    max_speed = std::max(max_speed, s.velocity_body_mps.norm());
+    max_rate = std::max(max_rate, std::abs(s.yaw_rate_rad_s));
+  }
+  std::printf("flsim trajectory: %s: %zu samples at %.6g Hz, %.1f s, %.1f m, max speed %.3f m/s, max yaw rate %.2f deg/s\n",
+              a.mission.c_str(), truth.samples.size(), mission.ins_rate_hz, truth.duration(), truth.distance(), max_speed,
+              radToDeg(max_rate));
+  std::printf("  wrote %s", a.out.c_str());
+  if (!a.dr.empty()) std::printf(", %s", a.dr.c_str());
+  if (!a.plot.empty()) std::printf(", %s", a.plot.c_str());
+  std::printf("\n");
+  if (!dr.empty())
+    std::printf("  dead reckoning (seed %llu): max error %.3f m (%.2f %% of distance), final error %.3f m, max yaw error %.3f deg\n",
+                static_cast<unsigned long long>(a.seed), drift.max_error_m, drift.max_error_percent, drift.final_error_m,
+                radToDeg(drift.max_yaw_error_rad));
+}
+
+void addTrajectoryCommand(CLI::App& app) {
+  auto args = std::make_shared<TrajectoryArgs>();
+  CLI::App* cmd = app.add_subcommand("trajectory", "generate a mission's ground-truth trajectory (and dead reckoning)");
+  cmd->add_option("--mission", args->mission, "mission YAML file")->required();
+  cmd->add_option("--out", args->out, "ground truth: .tum/.txt (TUM, for evo) or .csv (every field)")->required();
+  cmd->add_option("--dr", args->dr, "also write the INS/DVL dead reckoning (.tum/.txt or .csv)");
+  cmd->add_option("--seed", args->seed, "seed of the INS/DVL errors");
+  cmd->add_option("--plot", args->plot, "top-down map PNG (assets, ground truth, dead reckoning with --dr)");
+  cmd->callback([args] { runTrajectory(*args); });
+}
+const CommandRegistrar kRegistrar{40, addTrajectoryCommand};
+
+}  // namespace
+}  // namespace flsim::cli

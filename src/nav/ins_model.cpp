@@ -1,0 +1,105 @@
+#include "flsim/nav/ins_model.h"
+
+#include <cmath>
+
+#include "flsim/nav/trajectory.h"
+#include "flsim/util/error.h"
+#include "flsim/util/hash.h"
+
+namespace flsim {
+namespace {
+
+// Independent noise channels: each draws normalFromHash(hashKeys(seed, channel, k)).
+enum Channel : uint64_t {
+  kSurgeNoise = 1,
+  kSwayNoise,
+  kSurgeBias,
+  kSwayBias,
+  kHeadingNoise,
+  kHeadingBias,
+  kDepthNoise,
+  kAltitudeNoise,
+};
+
+double gauss(uint64_t seed, Channel c, size_t k) {
+  return static_cast<double>(normalFromHash(hashKeys(seed, static_cast<uint64_t>(c), static_cast<uint64_t>(k))));
+}
+
+std::string join(const std::string& where, const char* key) {
+  const bool file_level = !where.empty() && where.back() == ':';
+  return where + (file_level ? " " : ".") + key;
+}
+
+void requireNonNegative(double v, const std::string& where) {
+  require(std::isfinite(v) && v >= 0.0, where + ": must be a finite number >= 0, got " + formatNumber(v));
+}
+
+// A first-order Gauss-Markov process started from its stationary distribution.
+struct GaussMarkov {
+  double phi{1.0}, drive{0.0}, value{0.0};
+  GaussMarkov(double sigma, double tau_s, double dt_s, double first_normal) {
+    phi = std::exp(-dt_s / tau_s);
+    drive = sigma * std::sqrt(std::max(0.0, 1.0 - phi * phi));
+    value = sigma * first_normal;
+  }
+  void step(double normal) { value = phi * value + drive * normal; }
+};
+
+}  // namespace
+
+void InsConfig::validate(const std::string& where) const {
+  requireNonNegative(velocity_noise_mps, join(where, "velocity_noise_mps"));
+  requireNonNegative(velocity_bias_mps, join(where, "velocity_bias_mps"));
+  require(std::isfinite(velocity_bias_tau_s) && velocity_bias_tau_s > 0.0,
+          join(where, "velocity_bias_tau_s") + ": must be a positive number, got " + formatNumber(velocity_bias_tau_s));
+  requireNonNegative(heading_noise_rad, join(where, "heading_noise_deg"));
+  requireNonNegative(heading_bias_rad, join(where, "heading_bias_deg"));
+  require(std::isfinite(heading_bias_tau_s) && heading_bias_tau_s > 0.0,
+          join(where, "heading_bias_tau_s") + ": must be a positive number, got " + formatNumber(heading_bias_tau_s));
+  requireNonNegative(depth_noise_m, join(where, "depth_noise_m"));
+  requireNonNegative(altitude_noise_m, join(where, "altitude_noise_m"));
+}
+
+std::vector<InsSample> simulateIns(const Trajectory& trajectory, const InsConfig& config, uint64_t seed,
+                                   double seabed_z) {
+  config.validate("ins");
+  const std::vector<TrajectorySample>& truth = trajectory.samples;
+  std::vector<InsSample> out(truth.size());
+  if (truth.empty()) return out;
+  const double dt = trajectory.dt_s;
+  GaussMarkov bias_u(config.velocity_bias_mps, config.velocity_bias_tau_s, dt, gauss(seed, kSurgeBias, 0));
+  GaussMarkov bias_v(config.velocity_bias_mps, config.velocity_bias_tau_s, dt, gauss(seed, kSwayBias, 0));
+  GaussMarkov bias_h(config.heading_bias_rad, config.heading_bias_tau_s, dt, gauss(seed, kHeadingBias, 0));
+  double prev_heading = 0.0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) {
+      bias_u.step(gauss(seed, kSurgeBias, k));
+      bias_v.step(gauss(seed, kSwayBias, k));
+      bias_h.step(gauss(seed, kHeadingBias, k));
+    }
+    const TrajectorySample& gt = truth[k];
+    const Vector2 v_err(bias_u.value + config.velocity_noise_mps * gauss(seed, kSurgeNoise, k),
+                        bias_v.value + config.velocity_noise_mps * gauss(seed, kSwayNoise, k));
+    InsSample& m = out[k];
+    m.t_s = gt.t_s;
+    m.velocity_body_mps = gt.velocity_body_mps + v_err;
+    m.heading_rad = gt.pose.yaw + bias_h.value + config.heading_noise_rad * gauss(seed, kHeadingNoise, k);
+    m.depth_m = -gt.z + config.depth_noise_m * gauss(seed, kDepthNoise, k);
+    m.altitude_m = (gt.z - seabed_z) + config.altitude_noise_m * gauss(seed, kAltitudeNoise, k);
+    if (k > 0) {
+      // The DVL integrates the true displacement over the interval plus its velocity error; the
+      // rotation is the difference of two heading fixes, so heading error does not accumulate.
+      const Pose2& a = truth[k - 1].pose;
+      const Pose2& b = gt.pose;
+      const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+      const double dx = b.x - a.x, dy = b.y - a.y;
+      m.increment.x = c * dx + s * dy + dt * v_err.x();
+      m.increment.y = -s * dx + c * dy + dt * v_err.y();
+      m.increment.yaw = m.heading_rad - prev_heading;
+    }
+    prev_heading = m.heading_rad;
+  }
+  return out;
+}
+
+}  // namespace flsim
