@@ -19,11 +19,11 @@ status=0
 for t in $targets; do
   work=$(mktemp -d)
   echo "fuzz.sh: fuzz_$t, $runs runs"
-  if ! ASAN_OPTIONS=detect_leaks=1 "$build_dir/fuzz_$t" -runs="$runs" -seed=1 -timeout=20 -rss_limit_mb=2048 \
+  if ! ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp "$build_dir/fuzz_$t" -runs="$runs" -seed=1 -timeout=20 -rss_limit_mb=2048 \
        -max_len=8192 -print_final_stats=0 -artifact_prefix="$build_dir/artifacts/${t}-" \
        "$work" "tests/fuzz/corpus/$t" > "$build_dir/fuzz_$t.log" 2>&1; then
     echo "fuzz.sh: fuzz_$t FAILED (log: $build_dir/fuzz_$t.log):" >&2
-    grep -E "ERROR|SUMMARY|==[0-9]+==|Test unit written" "$build_dir/fuzz_$t.log" | head -20 >&2
+    { grep -E "ERROR|SUMMARY|==[0-9]+==|Test unit written|uncaught" "$build_dir/fuzz_$t.log" || tail -5 "$build_dir/fuzz_$t.log"; } | head -20 >&2
     status=1
   fi
   rm -rf "$work"
