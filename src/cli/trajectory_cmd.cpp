@@ -61,8 +61,9 @@ void runTrajectory(const TrajectoryArgs& a) {
   const std::vector<StampedPose> gt = toStampedPoses(truth);
   cv::Mat map;
   if (!a.plot.empty()) {
-    const std::string title = fs::path(a.mission).stem().string() + ": ground truth" +
-                              (a.dr.empty() ? std::string() : " and dead reckoning (seed " + std::to_string(a.seed) + ")");
+    const std::string title =
+        fs::path(a.mission).stem().string() + ": ground truth" +
+        (a.dr.empty() ? std::string() : " and dead reckoning (seed " + std::to_string(a.seed) + ")");
     map = renderPlot(trajectoryMapPlot(scene, gt, a.dr.empty() ? nullptr : &dr, title));
   }
 
@@ -84,17 +85,20 @@ void runTrajectory(const TrajectoryArgs& a) {
     max_speed = std::max(max_speed, s.velocity_body_mps.norm());
     max_rate = std::max(max_rate, std::abs(s.yaw_rate_rad_s));
   }
-  std::printf("flsim trajectory: %s: %zu samples at %.6g Hz, %.1f s, %.1f m, max speed %.3f m/s, max yaw rate %.2f deg/s\n",
-              a.mission.c_str(), truth.samples.size(), mission.ins_rate_hz, truth.duration(), truth.distance(), max_speed,
-              radToDeg(max_rate));
+  std::printf(
+      "flsim trajectory: %s: %zu samples at %.6g Hz, %.1f s, %.1f m, max speed %.3f m/s, max yaw rate %.2f deg/s\n",
+      a.mission.c_str(), truth.samples.size(), mission.ins_rate_hz, truth.duration(), truth.distance(), max_speed,
+      radToDeg(max_rate));
   std::printf("  wrote %s", a.out.c_str());
   if (!a.dr.empty()) std::printf(", %s", a.dr.c_str());
   if (!a.plot.empty()) std::printf(", %s", a.plot.c_str());
   std::printf("\n");
   if (!dr.empty())
-    std::printf("  dead reckoning (seed %llu): max error %.3f m (%.2f %% of distance), final error %.3f m, max yaw error %.3f deg\n",
-                static_cast<unsigned long long>(a.seed), drift.max_error_m, drift.max_error_percent, drift.final_error_m,
-                radToDeg(drift.max_yaw_error_rad));
+    std::printf(
+        "  dead reckoning (seed %llu): max error %.3f m (%.2f %% of distance), final error %.3f m, max yaw error %.3f "
+        "deg\n",
+        static_cast<unsigned long long>(a.seed), drift.max_error_m, drift.max_error_percent, drift.final_error_m,
+        radToDeg(drift.max_yaw_error_rad));
 }
 
 void addTrajectoryCommand(CLI::App& app) {

@@ -27,9 +27,9 @@ std::vector<StampedPose> deadReckon(const Pose2& start, const std::vector<InsSam
 }
 
 DriftStats measureDrift(const Trajectory& truth, const std::vector<StampedPose>& estimate) {
-  require(truth.samples.size() == estimate.size(),
-          "measureDrift: " + std::to_string(truth.samples.size()) + " truth samples but " +
-              std::to_string(estimate.size()) + " estimates");
+  require(truth.samples.size() == estimate.size(), "measureDrift: " + std::to_string(truth.samples.size()) +
+                                                       " truth samples but " + std::to_string(estimate.size()) +
+                                                       " estimates");
   DriftStats d;
   d.distance_m = truth.distance();
   for (size_t k = 0; k < estimate.size(); ++k) {

@@ -16,7 +16,9 @@ void requirePositive(double v, const std::string& where) {
   require(std::isfinite(v) && v > 0.0, where + ": must be a positive number, got " + formatNumber(v));
 }
 
-std::string prefix(const std::string& source) { return source.empty() ? std::string("mission") : source + ":"; }
+std::string prefix(const std::string& source) {
+  return source.empty() ? std::string("mission") : source + ":";
+}
 
 // "file.yaml: key" or "file.yaml: parent.key", matching YamlMap::where.
 std::string join(const std::string& context, const std::string& key) {
@@ -53,13 +55,11 @@ MissionLeg parseLeg(const YAML::Node& node, const std::string& where) {
   leg.where = where;
   // `- return` may be written as a bare word.
   if (node.IsScalar()) {
-    require(node.Scalar() == "return",
-            where + ": expected inspect, goto or return, got '" + node.Scalar() + "'");
+    require(node.Scalar() == "return", where + ": expected inspect, goto or return, got '" + node.Scalar() + "'");
     leg.type = LegType::kReturn;
     return leg;
   }
-  require(node.IsMap() && node.size() == 1,
-          where + ": expected one of {inspect: {...}}, {goto: {x, y}} or return");
+  require(node.IsMap() && node.size() == 1, where + ": expected one of {inspect: {...}}, {goto: {x, y}} or return");
   const std::string kind = node.begin()->first.Scalar();
   const YAML::Node body = node.begin()->second;
   const std::string here = where + "." + kind;
@@ -131,12 +131,11 @@ void Mission::validate() const {
       require(!leg.asset.empty(), lw + ".inspect.asset: must not be empty");
       requirePositive(leg.standoff_m, lw + ".inspect.standoff_m");
       require(leg.corner_radius_m >= 0.0 && leg.corner_radius_m <= leg.standoff_m,
-              lw + ".inspect.corner_radius_m: must be in [0, standoff_m = " + formatNumber(leg.standoff_m) +
-                  "], got " + formatNumber(leg.corner_radius_m));
+              lw + ".inspect.corner_radius_m: must be in [0, standoff_m = " + formatNumber(leg.standoff_m) + "], got " +
+                  formatNumber(leg.corner_radius_m));
       require(leg.laps >= 1, lw + ".inspect.laps: must be >= 1, got " + std::to_string(leg.laps));
     } else if (leg.type == LegType::kGoto) {
-      require(std::isfinite(leg.target_m.x()) && std::isfinite(leg.target_m.y()),
-              lw + ".goto: target must be finite");
+      require(std::isfinite(leg.target_m.x()) && std::isfinite(leg.target_m.y()), lw + ".goto: target must be finite");
     }
   }
 }
@@ -165,8 +164,7 @@ Mission parseMission(const YAML::Node& root, const std::string& where, const std
   YamlMap top(root, where);
   const std::string scene = top.string("scene");
   require(!scene.empty(), top.where("scene") + ": must not be empty");
-  mission.scene_path =
-      fs::path(scene).is_absolute() ? scene : (fs::path(base_dir) / scene).lexically_normal().string();
+  mission.scene_path = fs::path(scene).is_absolute() ? scene : (fs::path(base_dir) / scene).lexically_normal().string();
   {
     YamlMap s(top.child("start"), top.where("start"));
     mission.start.x = s.number("x");

@@ -22,7 +22,9 @@ const cv::Scalar kGrid(225, 225, 225);
 const cv::Scalar kAxis(40, 40, 40);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
-cv::Scalar bgr(const Rgb& c) { return cv::Scalar(c.b, c.g, c.r); }
+cv::Scalar bgr(const Rgb& c) {
+  return cv::Scalar(c.b, c.g, c.r);
+}
 
 struct Range {
   double lo{std::numeric_limits<double>::infinity()};
@@ -116,15 +118,15 @@ void drawDashed(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::Sca
 }
 
 void checkSeries(const std::vector<double>& x, const std::vector<double>& y, const std::string& what) {
-  require(x.size() == y.size(), "plot: " + what + ": x has " + std::to_string(x.size()) + " values but y has " +
-                                    std::to_string(y.size()));
+  require(x.size() == y.size(),
+          "plot: " + what + ": x has " + std::to_string(x.size()) + " values but y has " + std::to_string(y.size()));
 }
 
 }  // namespace
 
 Rgb paletteColor(size_t index) {
   // Okabe & Ito (2008), without black and yellow (too light on white).
-  static const Rgb kPalette[] = {{0, 114, 178}, {213, 94, 0},  {0, 158, 115},
+  static const Rgb kPalette[] = {{0, 114, 178},   {213, 94, 0},   {0, 158, 115},
                                  {204, 121, 167}, {86, 180, 233}, {230, 159, 0}};
   return kPalette[index % (sizeof kPalette / sizeof kPalette[0])];
 }
@@ -247,8 +249,8 @@ cv::Mat renderPlot(const Plot& plot) {
         for (size_t k = i; k < j; ++k) pts.emplace_back(T.px(l.x[k]), T.py(l.y[k]));
         drawDashed(canvas, pts, bgr(l.color), w);
       } else if (j - i == 1) {
-        cv::circle(canvas, T.fixed(l.x[i], l.y[i]), w * static_cast<int>(kSub), bgr(l.color), cv::FILLED,
-                   cv::LINE_AA, kShift);
+        cv::circle(canvas, T.fixed(l.x[i], l.y[i]), w * static_cast<int>(kSub), bgr(l.color), cv::FILLED, cv::LINE_AA,
+                   kShift);
       } else {
         std::vector<cv::Point> pts;
         for (size_t k = i; k < j; ++k) pts.push_back(T.fixed(l.x[k], l.y[k]));
@@ -284,8 +286,8 @@ cv::Mat renderPlot(const Plot& plot) {
     Vector2 c(0.0, 0.0);
     for (const Vector2& v : poly.vertices) c += v;
     c /= static_cast<double>(poly.vertices.size());
-    putTextCentered(canvas, poly.label, {static_cast<int>(T.px(c.x())), static_cast<int>(T.py(c.y()))},
-                    tick_scale, thin, kBlack, true);
+    putTextCentered(canvas, poly.label, {static_cast<int>(T.px(c.x())), static_cast<int>(T.py(c.y()))}, tick_scale,
+                    thin, kBlack, true);
   }
   for (const TextAnnotation& t : plot.texts) {
     int baseline = 0;
@@ -389,8 +391,7 @@ cv::Mat renderPlot(const Plot& plot) {
       }
       int baseline = 0;
       const cv::Size sz = cv::getTextSize(entries[i].label, kFont, tick_scale, thin, &baseline);
-      cv::putText(img, entries[i].label, {sx1 + pad, cy + sz.height / 2}, kFont, tick_scale, kBlack, thin,
-                  cv::LINE_AA);
+      cv::putText(img, entries[i].label, {sx1 + pad, cy + sz.height / 2}, kFont, tick_scale, kBlack, thin, cv::LINE_AA);
     }
   }
   return img;
@@ -433,8 +434,8 @@ LineSeries poseLine(const std::vector<StampedPose>& poses, const std::string& la
 }
 
 Plot trajectoryMapPlot(const Scene& scene, const std::vector<StampedPose>& truth,
-                       const std::vector<StampedPose>* dead_reckoning, const std::string& title,
-                       double arrow_spacing_m, double margin_m) {
+                       const std::vector<StampedPose>* dead_reckoning, const std::string& title, double arrow_spacing_m,
+                       double margin_m) {
   Plot plot;
   plot.title = title;
   plot.x_label = "x [m]";

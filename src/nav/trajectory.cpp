@@ -26,7 +26,9 @@ Vector2 rotate(const Vector2& v, double angle) {
 }
 
 // Unwraps `angle` to the branch nearest `reference`.
-double nearestBranch(double angle, double reference) { return reference + wrapAngle(angle - reference); }
+double nearestBranch(double angle, double reference) {
+  return reference + wrapAngle(angle - reference);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Geometry of an inspection loop: a rounded rectangle whose straight sides lie at the standoff
@@ -73,10 +75,10 @@ struct LoopGeometry {
 // Motion primitives. Each starts and ends at rest; `eval` gives the state at local time tau.
 struct State {
   Vector2 p{0.0, 0.0};
-  double yaw{0.0};     // continuous
+  double yaw{0.0};  // continuous
   Vector2 v_world{0.0, 0.0};
   double yaw_rate{0.0};
-  double s{0.0};       // path length within the primitive
+  double s{0.0};  // path length within the primitive
 };
 
 // Turn in place from yaw0 by delta with a trapezoidal (or triangular) yaw-rate profile.
@@ -134,8 +136,8 @@ struct PathMotion {
   // loop
   Pose2 asset;
   LoopGeometry loop;
-  double s0{0.0};    // loop arc length where the motion starts
-  double sense{1.0}; // +1 counter-clockwise, -1 clockwise
+  double s0{0.0};     // loop arc length where the motion starts
+  double sense{1.0};  // +1 counter-clockwise, -1 clockwise
   double length{0.0};
   double yaw_start{0.0};  // continuous yaw at s = 0 (branch reference)
 
@@ -277,8 +279,12 @@ class Planner {
       leg_ = static_cast<int>(i);
       const MissionLeg& leg = mission_.legs[i];
       switch (leg.type) {
-        case LegType::kInspect: inspect(leg); break;
-        case LegType::kGoto: transit(leg.target_m); break;
+        case LegType::kInspect:
+          inspect(leg);
+          break;
+        case LegType::kGoto:
+          transit(leg.target_m);
+          break;
         case LegType::kReturn:
           transit(Vector2(mission_.start.x, mission_.start.y));
           turnTo(mission_.start.yaw);

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdarg>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -17,10 +17,14 @@ namespace {
 
 const char* phaseName(MotionPhase p) {
   switch (p) {
-    case MotionPhase::kTurn: return "turn";
-    case MotionPhase::kTransit: return "transit";
-    case MotionPhase::kInspect: return "inspect";
-    case MotionPhase::kHold: return "hold";
+    case MotionPhase::kTurn:
+      return "turn";
+    case MotionPhase::kTransit:
+      return "transit";
+    case MotionPhase::kInspect:
+      return "inspect";
+    case MotionPhase::kHold:
+      return "hold";
   }
   return "hold";
 }
@@ -108,8 +112,8 @@ void writePoseFile(const std::filesystem::path& path, const std::vector<StampedP
 
 void writeTrajectoryFile(const std::filesystem::path& path, const Trajectory& trajectory) {
   const TrajectoryFormat f = trajectoryFormatFor(path);
-  writeFileAtomic(path, f == TrajectoryFormat::kTum ? formatTum(toStampedPoses(trajectory))
-                                                    : formatTrajectoryCsv(trajectory));
+  writeFileAtomic(
+      path, f == TrajectoryFormat::kTum ? formatTum(toStampedPoses(trajectory)) : formatTrajectoryCsv(trajectory));
 }
 
 std::vector<StampedPose> readPoseFile(const std::filesystem::path& path) {
@@ -135,16 +139,16 @@ std::vector<StampedPose> readPoseFile(const std::filesystem::path& path) {
     }
     StampedPose p;
     if (csv) {
-      require(f.size() == column.size(), where + ": expected " + std::to_string(column.size()) + " fields, got " +
-                                             std::to_string(f.size()));
+      require(f.size() == column.size(),
+              where + ": expected " + std::to_string(column.size()) + " fields, got " + std::to_string(f.size()));
       p.t_s = parseField(f[column["t_s"]], where);
       p.pose.x = parseField(f[column["x_m"]], where);
       p.pose.y = parseField(f[column["y_m"]], where);
       p.z = parseField(f[column["z_m"]], where);
       p.pose.yaw = parseField(f[column["yaw_rad"]], where);
     } else {
-      require(f.size() == 8, where + ": expected 8 fields (timestamp tx ty tz qx qy qz qw), got " +
-                                 std::to_string(f.size()));
+      require(f.size() == 8,
+              where + ": expected 8 fields (timestamp tx ty tz qx qy qz qw), got " + std::to_string(f.size()));
       double v[8];
       for (int i = 0; i < 8; ++i) v[i] = parseField(f[static_cast<size_t>(i)], where);
       const double qn = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);

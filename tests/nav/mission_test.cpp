@@ -31,7 +31,9 @@ legs:
   - return: {}
 )";
 
-Mission parse(const std::string& text) { return parseMission(YAML::Load(text), "m.yaml:", "/data/scenes"); }
+Mission parse(const std::string& text) {
+  return parseMission(YAML::Load(text), "m.yaml:", "/data/scenes");
+}
 
 // The error message of parsing (and validating) `text`, or "" when it is accepted.
 std::string errorOf(const std::string& text) {
@@ -128,8 +130,9 @@ TEST(Mission, RejectsImpossibleValues) {
   EXPECT_NE(errorOf(replaced(kGood, "{x: -14, y: -12, yaw_deg: 40}", "{x: -14, yaw_deg: 40}"))
                 .find("start.y: required key is missing"),
             std::string::npos);
-  EXPECT_NE(errorOf(replaced(kGood, "x: 10, y: -10", "x: ten, y: -10")).find("legs[1].goto.x: expected a number, got 'ten'"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf(replaced(kGood, "x: 10, y: -10", "x: ten, y: -10")).find("legs[1].goto.x: expected a number, got 'ten'"),
+      std::string::npos);
 }
 
 TEST(Mission, RejectsMissingSceneAndLegs) {

@@ -143,7 +143,8 @@ TEST(Plot, EqualAspectKeepsSquaresSquare) {
   int x0 = img.cols, x1 = 0, y0 = img.rows, y1 = 0;
   for (int y = 0; y < img.rows; ++y)
     for (int x = 0; x < img.cols; ++x)
-      if (near(img.at<cv::Vec3b>(y, x), sq.fill, 5)) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      if (near(img.at<cv::Vec3b>(y, x), sq.fill, 5))
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   ASSERT_GT(x1 - x0, 20);
   EXPECT_NEAR(x1 - x0, y1 - y0, 2);
 }

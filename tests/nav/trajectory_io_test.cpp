@@ -20,9 +20,8 @@ namespace {
 class TrajectoryIo : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("flsim_trajio_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::path(::testing::TempDir()) / ("flsim_trajio_" + std::to_string(::getpid()) + "_" +
+                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -33,7 +32,8 @@ class TrajectoryIo : public ::testing::Test {
 std::vector<StampedPose> samplePoses() {
   std::vector<StampedPose> p;
   // Yaws over several turns (continuous, beyond +-pi) and both signs.
-  for (int i = 0; i < 50; ++i) p.push_back({0.05 * i, Pose2{1.5 * i - 20.0, -0.25 * i, -7.0 + 0.3 * i}, -27.0 + 0.01 * i});
+  for (int i = 0; i < 50; ++i)
+    p.push_back({0.05 * i, Pose2{1.5 * i - 20.0, -0.25 * i, -7.0 + 0.3 * i}, -27.0 + 0.01 * i});
   return p;
 }
 

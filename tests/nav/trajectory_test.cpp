@@ -101,7 +101,8 @@ TEST(Trajectory, InspectionFacesTheAssetAndKeepsTheStandoff) {
     // The vehicle moves sideways while facing the asset: sway dominates on the loop (surge
     // appears where the side runs oblique to the bearing, near the corners).
     double sway = 0.0, surge = 0.0;
-    for (const TrajectorySample& s : loop) sway += std::abs(s.velocity_body_mps.y()), surge += std::abs(s.velocity_body_mps.x());
+    for (const TrajectorySample& s : loop)
+      sway += std::abs(s.velocity_body_mps.y()), surge += std::abs(s.velocity_body_mps.x());
     EXPECT_GT(sway, 2.0 * surge);
   }
 }
@@ -127,7 +128,8 @@ TEST(Trajectory, LoopsCloseWithTheRequestedLapsAndDirection) {
     EXPECT_NEAR(end.pose.yaw - begin.pose.yaw, sense * 2.0 * kPi * L.laps, 0.01) << "leg " << leg;
     // Path length = laps x perimeter of the rounded rectangle.
     const double r = 0.5 * L.standoff_m;
-    const double cx = 0.5 * asset.footprint_m.x() + L.standoff_m - r, cy = 0.5 * asset.footprint_m.y() + L.standoff_m - r;
+    const double cx = 0.5 * asset.footprint_m.x() + L.standoff_m - r,
+                 cy = 0.5 * asset.footprint_m.y() + L.standoff_m - r;
     EXPECT_NEAR(end.distance_m - begin.distance_m, L.laps * (4 * cx + 4 * cy + 2 * kPi * r), 0.02) << "leg " << leg;
   }
 }
@@ -239,7 +241,8 @@ class ShippedMission : public ::testing::TestWithParam<int> {
 Scene* ShippedMission::scene_ = nullptr;
 
 TEST_P(ShippedMission, IsFlyableAndKeepsTheAssetInTheSonarFan) {
-  const Mission m = loadMission(std::string(FLSIM_SOURCE_DIR) + "/scenes/mission" + std::to_string(GetParam()) + ".yaml");
+  const Mission m =
+      loadMission(std::string(FLSIM_SOURCE_DIR) + "/scenes/mission" + std::to_string(GetParam()) + ".yaml");
   const Scene& scene = *scene_;
   const Trajectory t = generateTrajectory(m, scene);
   test::expectWithinLimits(t, m);
@@ -256,8 +259,9 @@ TEST_P(ShippedMission, IsFlyableAndKeepsTheAssetInTheSonarFan) {
   double clearance = 1e9;
   for (const TrajectorySample& s : t.samples)
     for (const AssetModel& a : scene.assets)
-      clearance = std::min(clearance, distanceToFootprint({s.pose.x, s.pose.y},
-                                                          {a.spec.pose.x, a.spec.pose.y, a.spec.pose.yaw}, a.footprint_m));
+      clearance = std::min(
+          clearance,
+          distanceToFootprint({s.pose.x, s.pose.y}, {a.spec.pose.x, a.spec.pose.y, a.spec.pose.yaw}, a.footprint_m));
   EXPECT_GT(clearance, 3.0);
   // While inspecting, the sonar (default Gemini 720i mount) has the asset in its fan: the
   // point at half the asset's height is within range, azimuth and elevation aperture.

@@ -29,14 +29,14 @@ struct Trajectory;
 /// a lap to give the drift such systems show: with these values dead reckoning over the shipped
 /// missions drifts 0.2-0.5 % of the distance travelled (mean ~0.3 %, measured in the tests).
 struct InsConfig {
-  double velocity_noise_mps{0.01};     // [m/s] white noise std per sample, per body axis
-  double velocity_bias_mps{0.0045};    // [m/s] steady-state std of the Gauss-Markov bias, per axis
-  double velocity_bias_tau_s{300.0};   // [s] correlation time of the velocity bias, > 0
+  double velocity_noise_mps{0.01};           // [m/s] white noise std per sample, per body axis
+  double velocity_bias_mps{0.0045};          // [m/s] steady-state std of the Gauss-Markov bias, per axis
+  double velocity_bias_tau_s{300.0};         // [s] correlation time of the velocity bias, > 0
   double heading_noise_rad{degToRad(0.02)};  // [rad] white noise std per sample
   double heading_bias_rad{degToRad(0.15)};   // [rad] steady-state std of the heading bias
-  double heading_bias_tau_s{1800.0};   // [s] correlation time of the heading bias, > 0
-  double depth_noise_m{0.02};          // [m] depth sensor white noise std
-  double altitude_noise_m{0.05};       // [m] altimeter white noise std
+  double heading_bias_tau_s{1800.0};         // [s] correlation time of the heading bias, > 0
+  double depth_noise_m{0.02};                // [m] depth sensor white noise std
+  double altitude_noise_m{0.05};             // [m] altimeter white noise std
 
   /// Throws Error("<where>.<field>: ...") for a negative or non-finite value or tau <= 0.
   void validate(const std::string& where) const;
@@ -44,13 +44,13 @@ struct InsConfig {
 
 /// One INS/DVL output, at the time of a trajectory sample.
 struct InsSample {
-  double t_s{0.0};               // [s] mission time
+  double t_s{0.0};                      // [s] mission time
   Vector2 velocity_body_mps{0.0, 0.0};  // [m/s] measured surge (x) and sway (y)
-  double heading_rad{0.0};       // [rad] measured heading, continuous (not wrapped)
-  Pose2 increment;               // odometry since the previous sample, in the previous
-                                 // measured body frame [m, m, rad]; identity at k = 0
-  double depth_m{0.0};           // [m] measured depth below the map origin (-z)
-  double altitude_m{0.0};        // [m] measured height above the seabed plane
+  double heading_rad{0.0};              // [rad] measured heading, continuous (not wrapped)
+  Pose2 increment;                      // odometry since the previous sample, in the previous
+                                        // measured body frame [m, m, rad]; identity at k = 0
+  double depth_m{0.0};                  // [m] measured depth below the map origin (-z)
+  double altitude_m{0.0};               // [m] measured height above the seabed plane
 };
 
 /// The measurement of every trajectory sample. `seabed_z` is the seabed plane's z in M (for

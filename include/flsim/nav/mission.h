@@ -18,10 +18,10 @@ struct Scene;
 /// Kinematic limits of the vehicle (a hover-capable inspection AUV). The generator never
 /// exceeds them; validate() rejects impossible values instead of clamping.
 struct MotionLimits {
-  double max_speed_mps{1.0};                       // [m/s] horizontal speed, > 0
-  double max_turn_rate_rad_s{degToRad(10.0)};      // [rad/s] |yaw rate|, > 0
-  double max_accel_mps2{0.1};                      // [m/s^2] |horizontal acceleration|, > 0
-  double max_turn_accel_rad_s2{degToRad(5.0)};     // [rad/s^2] |yaw acceleration|, > 0
+  double max_speed_mps{1.0};                    // [m/s] horizontal speed, > 0
+  double max_turn_rate_rad_s{degToRad(10.0)};   // [rad/s] |yaw rate|, > 0
+  double max_accel_mps2{0.1};                   // [m/s^2] |horizontal acceleration|, > 0
+  double max_turn_accel_rad_s2{degToRad(5.0)};  // [rad/s^2] |yaw acceleration|, > 0
 
   /// Throws Error("<where>.<field>: ...") for the first non-positive or non-finite value.
   void validate(const std::string& where) const;
@@ -37,10 +37,10 @@ struct MissionLeg {
   std::string where;  // "mission1.yaml: legs[2]" for error messages
   // inspect: a near-rectangular loop whose sides lie standoff_m from the asset's footprint,
   // corners rounded with corner_radius_m, yaw always pointing at the asset origin.
-  std::string asset;                           // asset name in the scene
-  double standoff_m{8.0};                      // [m] side distance from the footprint, > 0
-  double corner_radius_m{0.0};                 // [m] in (0, standoff_m]; 0 = standoff_m / 2
-  int laps{1};                                 // full loops, >= 1
+  std::string asset;            // asset name in the scene
+  double standoff_m{8.0};       // [m] side distance from the footprint, > 0
+  double corner_radius_m{0.0};  // [m] in (0, standoff_m]; 0 = standoff_m / 2
+  int laps{1};                  // full loops, >= 1
   LoopDirection direction{LoopDirection::kCcw};
   // goto: straight line to target_m, yaw along the direction of travel.
   Vector2 target_m{0.0, 0.0};  // [m] map x, y
@@ -48,9 +48,9 @@ struct MissionLeg {
 
 /// A mission. Times are mission time [s] from 0; the vehicle starts at rest at `start`.
 struct Mission {
-  std::string source;      // the mission file (for messages); empty when built in code
-  std::string scene_path;  // scene file, resolved against the mission file's folder
-  Pose2 start;             // start pose in M [m, rad]
+  std::string source;            // the mission file (for messages); empty when built in code
+  std::string scene_path;        // scene file, resolved against the mission file's folder
+  Pose2 start;                   // start pose in M [m, rad]
   double cruise_speed_mps{0.5};  // [m/s] speed along legs, in (0, limits.max_speed_mps]
   double ins_rate_hz{20.0};      // [Hz] trajectory and INS sample rate, > 0
   double sonar_rate_hz{5.0};     // [Hz] sonar frame rate; ins_rate_hz / sonar_rate_hz is a whole number

@@ -47,13 +47,13 @@ struct ScatterSeries {
   std::vector<double> x, y;
   std::vector<double> heading_rad;  // empty = round markers
   Rgb color{213, 94, 0};
-  double size_px{3.0};         // [px] marker radius, or a third of the arrow length
-  double alpha{1.0};           // [0, 1] opacity (particle clouds look better translucent)
+  double size_px{3.0};  // [px] marker radius, or a third of the arrow length
+  double alpha{1.0};    // [0, 1] opacity (particle clouds look better translucent)
 };
 
 /// A filled polygon in data units with an optional text label at its centroid.
 struct PolygonShape {
-  std::string label;       // drawn at the centroid; empty = none
+  std::string label;  // drawn at the centroid; empty = none
   std::vector<Vector2> vertices;
   Rgb fill{160, 160, 160};
   Rgb edge{60, 60, 60};
@@ -75,8 +75,8 @@ struct Plot {
   std::string title;
   std::string x_label;  // include the unit: "x [m]"
   std::string y_label;
-  int width_px{1000};   // >= 200
-  int height_px{800};   // >= 150
+  int width_px{1000};        // >= 200
+  int height_px{800};        // >= 150
   bool equal_aspect{false};  // one data unit is as many pixels on both axes (maps)
   bool grid{true};
   std::optional<std::pair<double, double>> x_range, y_range;  // [min, max], min < max
@@ -102,8 +102,7 @@ std::vector<Vector2> assetFootprintPolygon(const Scene& scene, size_t index);
 void addAssetFootprints(Plot& plot, const Scene& scene);
 
 /// A line series through the poses' x, y (NaN-free input assumed).
-LineSeries poseLine(const std::vector<StampedPose>& poses, const std::string& label, Rgb color,
-                    double width_px = 2.0);
+LineSeries poseLine(const std::vector<StampedPose>& poses, const std::string& label, Rgb color, double width_px = 2.0);
 
 /// A top-down map: equal aspect, "x [m]" / "y [m]" axes, every asset footprint, the ground truth
 /// (with a pose arrow every `arrow_spacing_m` of path and a start marker) and, when non-null,

@@ -27,13 +27,13 @@ enum class MotionPhase { kTurn, kTransit, kInspect, kHold };
 /// One ground-truth sample. Yaw is continuous (unwrapped): consecutive samples never differ by
 /// 2 pi, so differences are true increments; wrap with wrapAngle() to display.
 struct TrajectorySample {
-  double t_s{0.0};               // [s] mission time, k / ins_rate_hz
-  Pose2 pose;                    // X_MB in the plane [m, m, rad]
-  double z{0.0};                 // [m] map z (up) = seabed z + altitude
+  double t_s{0.0};                      // [s] mission time, k / ins_rate_hz
+  Pose2 pose;                           // X_MB in the plane [m, m, rad]
+  double z{0.0};                        // [m] map z (up) = seabed z + altitude
   Vector2 velocity_body_mps{0.0, 0.0};  // [m/s] surge (x) and sway (y) in the body frame
-  double yaw_rate_rad_s{0.0};    // [rad/s]
-  double distance_m{0.0};        // [m] horizontal path length travelled since t = 0
-  int leg{0};                    // index into Mission::legs
+  double yaw_rate_rad_s{0.0};           // [rad/s]
+  double distance_m{0.0};               // [m] horizontal path length travelled since t = 0
+  int leg{0};                           // index into Mission::legs
   MotionPhase phase{MotionPhase::kHold};
 };
 
