@@ -1,0 +1,111 @@
+#pragma once
+// Parameters of the particle filter: plain structs with a default and a unit on every field;
+// validate() names the first impossible field and never clamps. Defaults and why: docs/pf.md.
+#include <string>
+
+#include "flsim/geometry/pose.h"
+
+namespace flsim {
+
+/// Odometry motion model (the AMCL "alpha1..alpha4" family, for a vehicle that can sway). The
+/// increment u = (dx, dy, dyaw) in the previous body frame, with t = |(dx, dy)| and r = |dyaw|,
+/// is perturbed per particle by independent zero-mean Gaussians:
+///   dx' = dx + N(0, s_t^2),  dy' = dy + N(0, s_t^2),  dyaw' = dyaw + N(0, s_r^2),
+///   s_t^2 = alpha3 t^2 + alpha4 r^2 + min_translation_std_m^2,
+///   s_r^2 = alpha1 r^2 + alpha2 t^2 + min_rotation_std_rad^2,
+/// and composed: X_i <- X_i * (dx', dy', dyaw'). The noise is per update (per sonar frame); the
+/// floors keep the cloud diverse when the vehicle hovers and cover unmodelled drift.
+struct MotionNoise {
+  double alpha1{0.05 * 0.05};                  // [rad^2/rad^2] rotation variance per squared rotation
+  double alpha2{0.02 * 0.02};                  // [rad^2/m^2] rotation variance per squared translation
+  double alpha3{0.05 * 0.05};                  // [m^2/m^2] translation variance per squared translation
+  double alpha4{0.05 * 0.05};                  // [m^2/rad^2] translation variance per squared rotation
+  double min_translation_std_m{0.02};          // [m] per-update floor of s_t
+  double min_rotation_std_rad{degToRad(0.3)};  // [rad] per-update floor of s_r
+
+  void validate(const std::string& where) const;
+};
+
+/// SAD observation (Algorithm 1, Eq. 5-6): dist = eta |c_hat - c_tilde|^2 + |sin(delta_hat -
+/// delta_tilde)|, logw -= dist. A particle for which the asset origin falls outside the fan
+/// gets dist = eta d_edge^2 + 1, d_edge the pixel distance from the detection centre to the fan
+/// boundary: the best an out-of-view prediction could do, with the worst angle term.
+struct SadParams {
+  // [1/px^2] Balances pixel and angle errors of a realistic detector: E|sin e_delta| /
+  // E|e_c|^2 = (4 deg * sqrt(2/pi)) / (2 * (3 px)^2) = 0.0031 for sigma_c = 3 px per axis
+  // and sigma_delta = 4 deg (the simulated detector's defaults).
+  double eta{0.003};
+
+  void validate(const std::string& where) const;
+};
+
+/// PRec observation (Algorithm 2): particles whose sonar lies in the recognised region
+/// (within max range of the asset, DESIGN.md) get logw += log(alpha).
+struct PrecParams {
+  double alpha{2.0};  // [-] > 1
+
+  void validate(const std::string& where) const;
+};
+
+/// Resampling: systematic (low-variance) when ESS < ess_threshold * N.
+struct ResampleParams {
+  double ess_threshold{0.5};  // [-] in (0, 1]; 1 = resample after every observation
+
+  void validate(const std::string& where) const;
+};
+
+/// Augmented MCL recovery (Thrun et al., as nav2 AMCL): w_slow and w_fast follow the mean
+/// observation likelihood with rates alpha_slow < alpha_fast; at each resampling a particle is
+/// replaced by a random pose (uniform in the disc below, uniform yaw) with probability
+/// max(0, 1 - w_fast / w_slow); whenever that is > 0 both averages restart (as AMCL does, so
+/// recovery does not snowball). Off by default (the paper has no recovery).
+struct RecoveryParams {
+  bool enabled{false};
+  double alpha_slow{0.001};    // [-] in (0, 1)
+  double alpha_fast{0.1};      // [-] in (alpha_slow, 1)
+  Vector2 centre_m{0.0, 0.0};  // [m] map x, y of the disc random particles are drawn from
+  double radius_m{100.0};      // [m] > 0
+
+  void validate(const std::string& where) const;
+};
+
+/// KLD-adaptive particle count (Fox 2003, as nav2 AMCL): at resampling, particles are drawn
+/// until their number reaches the KLD bound for the number k of occupied (x, y, yaw) bins,
+/// between min_particles and max_particles. Off by default (fixed N as in the paper).
+struct KldParams {
+  bool enabled{false};
+  double bin_xy_m{0.5};                // [m] > 0
+  double bin_yaw_rad{degToRad(10.0)};  // [rad] > 0
+  double error{0.05};                  // [-] KL error bound epsilon, > 0
+  double z{2.33};                      // [-] upper standard normal quantile (1 - delta = 0.99)
+  int min_particles{500};              // >= 1
+  int max_particles{5000};             // >= min_particles
+
+  void validate(const std::string& where) const;
+};
+
+/// Pose estimate by clustering: particles are binned on a grid in (x, y, yaw), occupied cells
+/// that touch (26-neighbourhood, yaw wrapping) form one cluster; the estimate is the weighted
+/// mean of the heaviest cluster, so distinct modes are never averaged.
+struct EstimateParams {
+  double cell_xy_m{1.0};                // [m] > 0
+  double cell_yaw_rad{degToRad(30.0)};  // [rad] in (0, pi]
+  int max_modes{8};                     // modes reported, >= 1
+
+  void validate(const std::string& where) const;
+};
+
+/// Everything the filter needs besides the map and the sonar.
+struct PfParams {
+  MotionNoise motion;
+  SadParams sad;
+  PrecParams prec;
+  ResampleParams resample;
+  RecoveryParams recovery;
+  KldParams kld;
+  EstimateParams estimate;
+
+  void validate(const std::string& where = "pf") const;
+};
+
+}  // namespace flsim

@@ -1,0 +1,79 @@
+#include "flsim/pf/pf_params.h"
+
+#include <cmath>
+
+#include "flsim/util/error.h"
+
+namespace flsim {
+namespace {
+
+void finiteNonNegative(double v, const std::string& where, const char* field) {
+  require(std::isfinite(v) && v >= 0.0, where + "." + field + ": must be a finite number >= 0, got " + formatNumber(v));
+}
+void finitePositive(double v, const std::string& where, const char* field) {
+  require(std::isfinite(v) && v > 0.0, where + "." + field + ": must be a finite number > 0, got " + formatNumber(v));
+}
+
+}  // namespace
+
+void MotionNoise::validate(const std::string& where) const {
+  finiteNonNegative(alpha1, where, "alpha1");
+  finiteNonNegative(alpha2, where, "alpha2");
+  finiteNonNegative(alpha3, where, "alpha3");
+  finiteNonNegative(alpha4, where, "alpha4");
+  finiteNonNegative(min_translation_std_m, where, "min_translation_std_m");
+  finiteNonNegative(min_rotation_std_rad, where, "min_rotation_std_rad");
+}
+
+void SadParams::validate(const std::string& where) const {
+  finitePositive(eta, where, "eta");
+}
+
+void PrecParams::validate(const std::string& where) const {
+  require(std::isfinite(alpha) && alpha > 1.0,
+          where + ".alpha: must be a finite number > 1, got " + formatNumber(alpha));
+}
+
+void ResampleParams::validate(const std::string& where) const {
+  require(std::isfinite(ess_threshold) && ess_threshold > 0.0 && ess_threshold <= 1.0,
+          where + ".ess_threshold: must be in (0, 1], got " + formatNumber(ess_threshold));
+}
+
+void RecoveryParams::validate(const std::string& where) const {
+  require(std::isfinite(alpha_slow) && alpha_slow > 0.0 && alpha_slow < 1.0,
+          where + ".alpha_slow: must be in (0, 1), got " + formatNumber(alpha_slow));
+  require(std::isfinite(alpha_fast) && alpha_fast > alpha_slow && alpha_fast < 1.0,
+          where + ".alpha_fast: must be in (alpha_slow, 1), got " + formatNumber(alpha_fast));
+  require(std::isfinite(centre_m.x()) && std::isfinite(centre_m.y()), where + ".centre_m: must be finite");
+  finitePositive(radius_m, where, "radius_m");
+}
+
+void KldParams::validate(const std::string& where) const {
+  finitePositive(bin_xy_m, where, "bin_xy_m");
+  finitePositive(bin_yaw_rad, where, "bin_yaw_rad");
+  finitePositive(error, where, "error");
+  finitePositive(z, where, "z");
+  require(min_particles >= 1, where + ".min_particles: must be >= 1, got " + std::to_string(min_particles));
+  require(max_particles >= min_particles, where + ".max_particles: must be >= min_particles (" +
+                                              std::to_string(min_particles) + "), got " +
+                                              std::to_string(max_particles));
+}
+
+void EstimateParams::validate(const std::string& where) const {
+  finitePositive(cell_xy_m, where, "cell_xy_m");
+  require(std::isfinite(cell_yaw_rad) && cell_yaw_rad > 0.0 && cell_yaw_rad <= 3.14159265358979323846,
+          where + ".cell_yaw_rad: must be in (0, pi], got " + formatNumber(cell_yaw_rad));
+  require(max_modes >= 1, where + ".max_modes: must be >= 1, got " + std::to_string(max_modes));
+}
+
+void PfParams::validate(const std::string& where) const {
+  motion.validate(where + ".motion");
+  sad.validate(where + ".sad");
+  prec.validate(where + ".prec");
+  resample.validate(where + ".resample");
+  if (recovery.enabled) recovery.validate(where + ".recovery");
+  if (kld.enabled) kld.validate(where + ".kld");
+  estimate.validate(where + ".estimate");
+}
+
+}  // namespace flsim
