@@ -10,4 +10,4 @@ flsim_test(sonar_test SOURCES sonar/projection_test.cpp sonar/sonar_config_test.
            DEPS flsim_sonar)
 flsim_test(cli_test SOURCES cli/cli_test.cpp DEPS flsim_util nlohmann_json::nlohmann_json)
 add_dependencies(cli_test flsim)
-flsim_test(fuzz_regression_test SOURCES fuzz/fuzz_regression_test.cpp fuzz/harness.cpp DEPS flsim_sonar)
+flsim_test(fuzz_regression_test SOURCES fuzz/fuzz_regression_test.cpp fuzz/harness.cpp DEPS flsim_sonar flsim_nav)

@@ -4,11 +4,11 @@
 # Any crash, sanitizer report, leak, uncaught exception or timeout fails the script; the input
 # that caused it is left in build-fuzz/artifacts/ — copy it to tests/fuzz/regressions/<target>/
 # so the regression test keeps it fixed.
-#   FUZZ_RUNS=N (default 4000 per target)   FUZZ_TARGETS="scene sonar mesh"
+#   FUZZ_RUNS=N (default 4000 per target)   FUZZ_TARGETS="scene sonar mission mesh"
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${FUZZ_RUNS:-4000}"
-targets="${FUZZ_TARGETS:-scene sonar mesh}"
+targets="${FUZZ_TARGETS:-scene sonar mission mesh}"
 build_dir="${FLSIM_FUZZ_BUILD_DIR:-build-fuzz}"
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install clang)" >&2; exit 1; }
 cmake -S . -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "flsim/nav/mission.h"
 #include "flsim/scene/scene.h"
 #include "flsim/sonar/sonar_config_yaml.h"
 #include "flsim/util/error.h"
@@ -42,6 +43,11 @@ void sceneYaml(const uint8_t* data, size_t size) {
 void sonarYaml(const uint8_t* data, size_t size) {
   const std::string path = writeScratch(data, size, ".yaml");
   expectCleanError([&] { (void)loadSonarConfig(path); });
+}
+
+void missionYaml(const uint8_t* data, size_t size) {
+  const std::string path = writeScratch(data, size, ".yaml");
+  expectCleanError([&] { (void)loadMission(path); });
 }
 
 void mesh(const uint8_t* data, size_t size) {

@@ -13,6 +13,8 @@ namespace flsim::fuzz {
 void sceneYaml(const uint8_t* data, size_t size);
 /// Sonar YAML through loadSonarConfig.
 void sonarYaml(const uint8_t* data, size_t size);
+/// Mission YAML through loadMission (the scene it names is not loaded).
+void missionYaml(const uint8_t* data, size_t size);
 /// Mesh bytes through loadMesh; the first byte picks the format (obj, stl, ply, gltf, dae).
 void mesh(const uint8_t* data, size_t size);
 

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include "flsim/scene/ray_scene.h"
 #include "flsim/scene/scene.h"
+#include "flsim/util/image_io.h"
 #include "flsim/util/error.h"
 
 namespace fs = std::filesystem;
@@ -266,6 +268,41 @@ TEST(WaterSpec, ExplicitAbsorptionWins) {
   w.absorption_db_per_m = 0.123;
   EXPECT_DOUBLE_EQ(w.absorptionDbPerM(720e3, 30.0), 0.123);
   EXPECT_DOUBLE_EQ(w.absorptionDbPerM(50e3, 0.0), 0.123);
+}
+
+}  // namespace
+}  // namespace flsim
+
+namespace flsim {
+namespace {
+
+TEST(LoadScene, HeightmapRaisesTheSeabed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("flsim_heightmap_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  cv::Mat hm(3, 4, CV_16UC1, cv::Scalar(0));
+  hm.at<uint16_t>(1, 2) = 65535;  // one white pixel: height_m above the plane
+  writePng(dir / "hm.png", hm);
+  std::ofstream(dir / "s.yaml") << "seabed:\n  depth_m: 20\n  heightmap: {file: hm.png, resolution_m: 0.5, height_m: 3, "
+                                   "origin_m: [10, -4]}\n";
+  const Scene s = loadScene((dir / "s.yaml").string());
+  ASSERT_EQ(s.seabed_relief.vertices.size(), 12u);
+  EXPECT_EQ(s.seabed_relief.triangles.size(), 2u * 2u * 3u);
+  const auto lo = s.seabed_relief.min(), hi = s.seabed_relief.max();
+  EXPECT_NEAR(lo.z(), -20.0, 1e-5);
+  EXPECT_NEAR(hi.z(), -17.0, 1e-5);
+  EXPECT_NEAR(0.5 * (lo.x() + hi.x()), 10.0, 1e-5);  // centred on origin_m
+  EXPECT_NEAR(0.5 * (lo.y() + hi.y()), -4.0, 1e-5);
+  EXPECT_NEAR(hi.x() - lo.x(), 1.5, 1e-5);
+  // The raised vertex is row 1 (y decreases with rows), column 2.
+  const auto& v = s.seabed_relief.vertices[1 * 4 + 2];
+  EXPECT_NEAR(v.z(), -17.0, 1e-5);
+  EXPECT_NEAR(v.x(), 10.0 - 0.75 + 2 * 0.5, 1e-5);
+  EXPECT_NEAR(v.y(), -4.0 + 0.5 - 1 * 0.5, 1e-5);
+  // A ray straight down onto the raised vertex stops 3 m above the plane.
+  const RayScene rays(s);
+  EXPECT_NEAR(rays.clearance(Vector3(v.x(), v.y(), -10.0), 20.0), 7.0, 1e-4);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -289,3 +289,46 @@ TEST(Renderer, CastOnlyCastsEveryRayOfTheFrame) {
 
 }  // namespace
 }  // namespace flsim
+
+namespace flsim {
+namespace {
+
+// Speckle multipliers of a frame: speckled / speckle-free intensity per polar cell (0 where dark).
+std::vector<double> speckleRatio(const RayScene& rays, const Scene& scene, const Isometry3& X_MS) {
+  SonarConfig c;
+  c.imaging.noise = false;
+  c.imaging.azimuth_leakage = false;
+  SonarFrame with, without;
+  SonarRenderer(rays, c, scene.description.water, kDepth).render(X_MS, 3, 0, with);
+  c.imaging.speckle = SpeckleModel::kOff;
+  SonarRenderer(rays, c, scene.description.water, kDepth).render(X_MS, 3, 0, without);
+  std::vector<double> r(with.polar.size(), 0.0);
+  for (size_t i = 0; i < r.size(); ++i)
+    if (without.polar[i] > 0.0f) r[i] = with.polar[i] / without.polar[i];
+  return r;
+}
+
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  long n = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i] <= 0.0 || b[i] <= 0.0) continue;
+    sa += a[i], sb += b[i], saa += a[i] * a[i], sbb += b[i] * b[i], sab += a[i] * b[i], ++n;
+  }
+  const double ma = sa / n, mb = sb / n;
+  return (sab / n - ma * mb) / std::sqrt((saa / n - ma * ma) * (sbb / n - mb * mb));
+}
+
+TEST(Renderer, SpeckleDecorrelatesAsTheSonarMoves) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  const SonarConfig c;
+  const auto still = speckleRatio(rays, scene, sonarPose(c));
+  const auto nudged = speckleRatio(rays, scene, sonarPose(c, 0.002, 0.0));  // 2 mm: same scatterers
+  const auto moved = speckleRatio(rays, scene, sonarPose(c, 0.5, 0.3));     // half a metre: new ones
+  EXPECT_GT(correlation(still, nudged), 0.8);
+  EXPECT_LT(std::abs(correlation(still, moved)), 0.1);
+}
+
+}  // namespace
+}  // namespace flsim

@@ -1,0 +1,2 @@
+legs:
+  - inspect: {asset: x, standoff_m: .nan}
