@@ -49,55 +49,72 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
                    uint32_t(kn != k0) << 19;
     }
 
-  splat_.assign(size_t(blocks()), {});
+  // Splat lists, grouped by pixel (counting sort keeps the cell order within a pixel).
+  std::vector<std::pair<int32_t, int32_t>> pairs;  // (pixel, cell)
   for (int b = 0; b < beams; ++b)
     for (int k = 0; k < bins; ++k) {
       const double range = (k + 0.5) * bin_m;
       if (!inFan(model, range, bearings[size_t(b)])) continue;
       const Vector2 uv = polarToPixel(model, range, bearings[size_t(b)]);
       const int u = int(std::floor(uv.x())), v = int(std::floor(uv.y()));
-      if (u < 0 || v < 0 || u >= width_ || v >= height_) continue;
-      splat_[size_t(v / kBlockRows)].emplace_back(b * bins + k, v * width_ + u);
+      if (u < 0 || v < 0 || u >= width_ || v >= height_ || cell_[size_t(v) * width_ + u] < 0) continue;
+      pairs.emplace_back(v * width_ + u, b * bins + k);
+    }
+  splat_begin_.assign(n + 1, 0);
+  for (const auto& pc : pairs) ++splat_begin_[size_t(pc.first) + 1];
+  for (size_t p = 0; p < n; ++p) splat_begin_[p + 1] += splat_begin_[p];
+  splat_cells_.resize(pairs.size());
+  std::vector<int32_t> fill(splat_begin_.begin(), splat_begin_.end() - 1);
+  for (const auto& pc : pairs) splat_cells_[size_t(fill[size_t(pc.first)]++)] = pc.second;
+
+  spans_.assign(size_t(height_), {});
+  for (int v = 0; v < height_; ++v)
+    for (int u = 0; u < width_;) {
+      if (cell_[size_t(v) * width_ + u] < 0) {
+        ++u;
+        continue;
+      }
+      const int begin = u;
+      while (u < width_ && cell_[size_t(v) * width_ + u] >= 0) ++u;
+      spans_[size_t(v)].emplace_back(begin, u);
     }
 }
 
 void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict strength, const uint16_t* __restrict pid,
                       const float* __restrict prange, uint8_t* __restrict fu8, uint16_t* __restrict fid,
-                      float* __restrict frange, float* __restrict fstrength, int block) const {
+                      float* __restrict frange, int block) const {
   const int32_t bins = bins_;
   const int row_begin = block * kBlockRows, row_end = std::min(height_, row_begin + kBlockRows);
+  const size_t first = size_t(row_begin) * width_, count = size_t(row_end - row_begin) * width_;
+  std::fill(fu8 + first, fu8 + first + count, uint8_t(0));
+  std::fill(fid + first, fid + first + count, uint16_t(0));
+  std::fill(frange + first, frange + first + count, 0.0f);
+  const int32_t* __restrict sb = splat_begin_.data();
+  const int32_t* __restrict sc = splat_cells_.data();
   for (int v = row_begin; v < row_end; ++v) {
     const size_t row = size_t(v) * width_;
-    for (int u = 0; u < width_; ++u) {
-      const size_t p = row + u;
-      const int32_t c = cell_[p];
-      if (c < 0) {
-        fu8[p] = 0;
-        fid[p] = 0;
-        frange[p] = 0.0f;
-        continue;
+    for (const auto& [u0, u1] : spans_[size_t(v)]) {
+      for (int u = u0; u < u1; ++u) {
+        const size_t p = row + u;
+        const int32_t c = cell_[p];
+        const uint32_t q = packed_[p];
+        const int32_t wb = int32_t(q & 0xffU), wk = int32_t((q >> 8) & 0xffU);
+        const int32_t db = (q & (1U << 16)) ? bins : 0, dk = (q & (1U << 17)) ? 1 : 0;
+        // Fixed-point bilinear: weights in 1/255, rounded.
+        const int32_t top = int32_t(pu8[c]) * (255 - wk) + int32_t(pu8[c + dk]) * wk;
+        const int32_t bot = int32_t(pu8[c + db]) * (255 - wk) + int32_t(pu8[c + db + dk]) * wk;
+        fu8[p] = uint8_t((top * (255 - wb) + bot * wb + 32512) / 65025);
+        // Ground truth: the strongest echoing cell centred in the pixel, else the nearest cell.
+        int32_t best = c + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
+        float best_strength = -1.0f;
+        for (int32_t i = sb[p]; i < sb[p + 1]; ++i) {
+          const int32_t cell = sc[i];
+          if (pid[cell] != 0 && strength[cell] > best_strength) best = cell, best_strength = strength[cell];
+        }
+        fid[p] = pid[best];
+        frange[p] = prange[best];
       }
-      const uint32_t q = packed_[p];
-      const int32_t wb = int32_t(q & 0xffU), wk = int32_t((q >> 8) & 0xffU);
-      const int32_t db = (q & (1U << 16)) ? bins : 0, dk = (q & (1U << 17)) ? 1 : 0;
-      // Fixed-point bilinear: weights in 1/255, rounded.
-      const int32_t top = int32_t(pu8[c]) * (255 - wk) + int32_t(pu8[c + dk]) * wk;
-      const int32_t bot = int32_t(pu8[c + db]) * (255 - wk) + int32_t(pu8[c + db + dk]) * wk;
-      fu8[p] = uint8_t((top * (255 - wb) + bot * wb + 32512) / 65025);
-      const int32_t n = c + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
-      fid[p] = pid[n];
-      frange[p] = prange[n];
     }
-  }
-  // Splat: cells whose centre falls in a pixel replace its nearest-cell sample, the strongest
-  // winning; cells are visited in a fixed order, so ties resolve the same way every time.
-  for (int v = row_begin; v < row_end; ++v)
-    std::fill(fstrength + size_t(v) * width_, fstrength + size_t(v + 1) * width_, -1.0f);
-  for (const auto& [c, p] : splat_[size_t(block)]) {
-    if (pid[c] == 0 || strength[c] <= fstrength[p]) continue;
-    fstrength[p] = strength[c];
-    fid[p] = pid[c];
-    frange[p] = prange[c];
   }
 }
 

@@ -392,7 +392,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   tbb::parallel_for(tbb::blocked_range<int>(0, remap_.blocks(), 1), [&](const tbb::blocked_range<int>& r) {
     for (int block = r.begin(); block != r.end(); ++block)
       remap_.gather(f.polar_u8.data(), f.polar.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
-                    f.fan_instance.data(), f.fan_range.data(), f.fan_strength.data(), block);
+                    f.fan_instance.data(), f.fan_range.data(), block);
   });
 }
 
@@ -415,7 +415,6 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);
-  fan_strength.assign(nf, 0.0f);
 }
 
 }  // namespace flsim

@@ -32,7 +32,7 @@ class FanRemap {
   /// its strongest cell (by `polar_strength`); pixels no cell centre falls in (where the polar
   /// grid is coarser than the fan) take the nearest cell.
   void gather(const uint8_t* polar_u8, const float* polar_strength, const uint16_t* polar_id, const float* polar_range,
-              uint8_t* fan_u8, uint16_t* fan_id, float* fan_range, float* fan_strength_scratch, int block) const;
+              uint8_t* fan_u8, uint16_t* fan_id, float* fan_range, int block) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -50,9 +50,13 @@ class FanRemap {
   // 8-15 bin weight (1/255), 16 has next beam, 17 has next bin, 18 nearest is next beam,
   // 19 nearest is next bin.
   std::vector<uint32_t> packed_;
-  // Splat lists: for each block of rows, the (cell, pixel) pairs whose cell centre falls in it,
-  // in cell order (deterministic).
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> splat_;
+  // Per row, the in-fan pixel runs [begin, end) (at most two: the minimum range cuts a hole
+  // round the apex), so the gather loop has no outside test.
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> spans_;
+  // Cells whose centre falls in each pixel, as a compressed list (pixel p owns
+  // splat_cells_[splat_begin_[p] .. splat_begin_[p + 1])), in cell order.
+  std::vector<int32_t> splat_begin_;
+  std::vector<int32_t> splat_cells_;
 };
 
 template <typename In, typename Out>
