@@ -28,13 +28,8 @@ SonarConfig parseSonarConfig(const YAML::Node& node, const std::string& where) {
   c.num_beams = intKey(m, "num_beams", c.num_beams);
   c.elevation_rays = intKey(m, "elevation_rays", c.elevation_rays);
   c.subbeam_rays = intKey(m, "subbeam_rays", c.subbeam_rays);
-  const std::string spacing = m.string("bearing_spacing", "uniform");
-  if (spacing == "uniform")
-    c.bearing_spacing = BearingSpacing::kUniform;
-  else if (spacing == "sine")
-    c.bearing_spacing = BearingSpacing::kSine;
-  else
-    throw Error(m.where("bearing_spacing") + ": must be uniform or sine, got \"" + spacing + "\"");
+  c.bearing_spacing =
+      m.choice("bearing_spacing", {"uniform", "sine"}) == 0 ? BearingSpacing::kUniform : BearingSpacing::kSine;
   if (m.has("bearings_deg"))
     for (double b : m.numbers("bearings_deg")) c.bearings_rad.push_back(degToRad(b));
   // The default bin size follows max_range_m unless given (512 bins, one per image row).
@@ -70,22 +65,10 @@ SonarConfig parseSonarConfig(const YAML::Node& node, const std::string& where) {
     g.azimuth_beamwidth_rad = degKey(im, "azimuth_beamwidth_deg", g.azimuth_beamwidth_rad);
     g.sidelobe_db = im.number("sidelobe_db", g.sidelobe_db);
     g.sidelobe_beams = intKey(im, "sidelobe_beams", g.sidelobe_beams);
-    const std::string sp = im.string("speckle", "exponential");
-    if (sp == "off")
-      g.speckle = SpeckleModel::kOff;
-    else if (sp == "exponential")
-      g.speckle = SpeckleModel::kExponential;
-    else if (sp == "rayleigh")
-      g.speckle = SpeckleModel::kRayleigh;
-    else
-      throw Error(im.where("speckle") + ": must be off, exponential or rayleigh, got \"" + sp + "\"");
-    const std::string mode = im.string("speckle_mode", "scatterer");
-    if (mode == "scatterer")
-      g.speckle_mode = SpeckleMode::kScatterer;
-    else if (mode == "frame")
-      g.speckle_mode = SpeckleMode::kFrame;
-    else
-      throw Error(im.where("speckle_mode") + ": must be scatterer or frame, got \"" + mode + "\"");
+    static constexpr SpeckleModel kModels[] = {SpeckleModel::kExponential, SpeckleModel::kRayleigh, SpeckleModel::kOff};
+    g.speckle = kModels[im.choice("speckle", {"exponential", "rayleigh", "off"})];
+    g.speckle_mode =
+        im.choice("speckle_mode", {"scatterer", "frame"}) == 0 ? SpeckleMode::kScatterer : SpeckleMode::kFrame;
     g.speckle_cell_m = im.number("speckle_cell_m", g.speckle_cell_m);
     g.noise = im.boolean("noise", g.noise);
     g.noise_db = im.number("noise_db", g.noise_db);

@@ -85,6 +85,18 @@ bool YamlMap::boolean(const std::string& key, bool fallback) {
   }
 }
 
+size_t YamlMap::choice(const std::string& key, std::initializer_list<const char*> options) {
+  if (!has(key)) return 0;
+  const std::string value = string(key);
+  size_t i = 0;
+  std::string list;
+  for (const char* o : options) {
+    if (value == o) return i;
+    list += (i++ ? (i == options.size() ? " or " : ", ") : "") + std::string(o);
+  }
+  throw Error(where(key) + ": must be " + list + ", got \"" + value + "\"");
+}
+
 std::vector<double> YamlMap::numbers(const std::string& key, size_t size) {
   if (!has(key)) throw Error(where(key) + ": required key is missing");
   used_.insert(key);

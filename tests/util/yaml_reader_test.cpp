@@ -160,3 +160,22 @@ TEST(LoadYamlFile, MissingFileGivesPath) {
 
 }  // namespace
 }  // namespace flsim
+
+namespace flsim {
+namespace {
+
+TEST(YamlMapChoice, IndexDefaultAndError) {
+  YamlMap m(YAML::Load("mode: frame\nother: 1\n"), "f.yaml:");
+  EXPECT_EQ(m.choice("mode", {"scatterer", "frame"}), 1u);
+  EXPECT_EQ(m.choice("missing", {"a", "b"}), 0u);
+  try {
+    YamlMap bad(YAML::Load("mode: sometimes\n"), "f.yaml:");
+    bad.choice("mode", {"off", "exponential", "rayleigh"});
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "f.yaml: mode: must be off, exponential or rayleigh, got \"sometimes\"");
+  }
+}
+
+}  // namespace
+}  // namespace flsim

@@ -4,6 +4,7 @@
 // which rejects keys nobody asked for instead of silently ignoring a typo.
 #include <yaml-cpp/yaml.h>
 
+#include <initializer_list>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ class YamlMap {
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);
   bool boolean(const std::string& key, bool fallback);
+  /// One of `options`, returned as its index; the first option is the default when the key is
+  /// missing. Anything else throws naming the key, the value and the options.
+  size_t choice(const std::string& key, std::initializer_list<const char*> options);
   /// A sequence of finite numbers; `size` > 0 demands exactly that many.
   std::vector<double> numbers(const std::string& key, size_t size = 0);
   /// The raw child node (marks the key as used).
