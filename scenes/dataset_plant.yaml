@@ -36,5 +36,5 @@ labels:
 output:
   previews: 0                     # --previews N
   dota: false                     # --dota
-  png_level: 1                    # zlib level 1 with Z_RLE: 1.6 ms per image (docs/dataset.md)
+  png_level: 1                    # zlib level 1 with Z_RLE: ~1.1 ms per image (docs/dataset.md)
   png_rle: true

@@ -480,7 +480,10 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
     if (existing != plan_bytes_)
       throw Error(out.string() + ": the config, seed, scene or flsim version differ from the run being resumed");
     std::string run_bytes;
-    readFileIfExists(state / "run.json", run_bytes);
+    if (!readFileIfExists(state / "run.json", run_bytes)) {  // killed between plan.json and run.json
+      run_bytes = runJson(shard);
+      writeFileAtomic(state / "run.json", run_bytes);
+    }
     if (run_bytes != runJson(shard))
       throw Error(out.string() + ": was written as shard " + (run_bytes.empty() ? std::string("?") : json::parse(run_bytes).value("shard", "?")) +
                   ", resume it with the same --shard");

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "flsim/labels/obb_from_pixels.h"
 #include "flsim/labels/place_region.h"
 
 namespace flsim {
@@ -105,6 +104,54 @@ ClippedBox clipBox(const Obb& box, const Polygon2& region, double width, double 
   return c;
 }
 
+PixelBoxes pixelBoxes(const SonarFrame& f, size_t assets, long min_pixels) {
+  PixelBoxes out;
+  out.pixels.assign(assets, 0);
+  out.obbs.assign(assets, std::nullopt);
+  if (assets == 0) return out;
+  // Per asset and row: first and last column holding the asset (-1: none).
+  const int H = f.height, W = f.width;
+  std::vector<int> first(assets * size_t(H), -1), last(assets * size_t(H), -1);
+  for (int v = 0; v < H; ++v) {
+    const uint16_t* row = f.fan_instance.data() + size_t(v) * size_t(W);
+    for (int u = 0; u < W; ++u) {
+      const unsigned j = unsigned(row[u]) - 2u;  // wraps for 0 (no echo) and 1 (seabed)
+      if (j >= assets) continue;
+      ++out.pixels[j];
+      int& a = first[j * size_t(H) + size_t(v)];
+      if (a < 0) a = u;
+      last[j * size_t(H) + size_t(v)] = u;
+    }
+  }
+  std::vector<cv::Point2f> pts;
+  for (size_t j = 0; j < assets; ++j) {
+    if (out.pixels[j] < std::max(1L, min_pixels)) continue;
+    pts.clear();
+    for (int v = 0; v < H; ++v) {
+      const int a = first[j * size_t(H) + size_t(v)];
+      if (a < 0) continue;
+      const int b = last[j * size_t(H) + size_t(v)];
+      pts.emplace_back(float(a), float(v));
+      pts.emplace_back(float(a), float(v + 1));
+      pts.emplace_back(float(b + 1), float(v));
+      pts.emplace_back(float(b + 1), float(v + 1));
+    }
+    // The same conversion as obbFromPixels.
+    const cv::RotatedRect rr = cv::minAreaRect(pts);
+    Obb obb;
+    obb.center = Vector2(rr.center.x, rr.center.y);
+    double angle = degToRad(rr.angle);
+    while (angle >= kPi / 2) angle -= kPi;
+    while (angle < -kPi / 2) angle += kPi;
+    obb.angle = angle;
+    obb.size = Vector2(rr.size.width, rr.size.height);
+    obb.in_view = true;
+    obb.updateCorners();
+    out.obbs[j] = obb;
+  }
+  return out;
+}
+
 const char* labelStatusName(LabelStatus s) {
   switch (s) {
     case LabelStatus::kWritten: return "written";
@@ -126,7 +173,8 @@ FrameLabeler::FrameLabeler(const Scene& scene, const SonarConfig& sonar, const L
 
 ImageLabels FrameLabeler::label(const SonarFrame& frame, const Isometry3& X_MS) const {
   ImageLabels out;
-  const std::vector<long> pixels = assetPixelCounts(frame, scene_.assets.size());
+  const PixelBoxes boxes = pixelBoxes(frame, scene_.assets.size(), spec_.min_visible_pixels);
+  const std::vector<long>& pixels = boxes.pixels;
   out.assets.resize(scene_.assets.size());
   for (size_t j = 0; j < scene_.assets.size(); ++j) {
     const AssetModel& a = scene_.assets[j];
@@ -139,7 +187,7 @@ ImageLabels FrameLabeler::label(const SonarFrame& frame, const Isometry3& X_MS) 
     l.pose_box = clipBox(l.obb_pose, fan_, projection_.width, projection_.height, spec_.min_visible_fraction);
     if (l.visible) {
       out.any_visible = true;
-      l.obb_pixels = obbFromPixels(frame, assetInstance(j), spec_.min_visible_pixels);
+      l.obb_pixels = boxes.obbs[j];
       if (l.obb_pixels) {
         l.pixel_box = clipBox(*l.obb_pixels, fan_, projection_.width, projection_.height, spec_.min_visible_fraction);
         if (!l.pose_box.polygon.empty() && !l.pixel_box->polygon.empty())

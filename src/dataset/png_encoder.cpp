@@ -26,14 +26,28 @@ void chunk(std::string& out, const char type[4], const uint8_t* data, size_t siz
   put32(out, uint32_t(crc));
 }
 
+// Per-thread encoder state: the zlib stream (~300 KB of tables) and the scanline buffers are
+// reused, so encoding an image allocates nothing but its output (fresh large buffers cost page
+// faults on every image).
+struct EncoderState {
+  z_stream z{};
+  int level{-1}, strategy{-1};
+  std::vector<uint8_t> raw, idat;
+  ~EncoderState() {
+    if (level >= 0) deflateEnd(&z);
+  }
+};
+
 }  // namespace
 
 std::string encodeGrayPng(const uint8_t* pixels, int width, int height, int stride, const PngOptions& options) {
   require(width > 0 && height > 0 && stride >= width, "PNG encoding: bad image size");
+  thread_local EncoderState st;
   // Filtered scanlines: each row starts with its filter byte (2 = Up: difference to the row
   // above, which suits the fan's smooth range structure; the first row has no row above).
   const size_t row = size_t(width) + 1;
-  std::vector<uint8_t> raw(row * size_t(height));
+  std::vector<uint8_t>& raw = st.raw;
+  raw.resize(row * size_t(height));
   for (int y = 0; y < height; ++y) {
     uint8_t* dst = &raw[row * size_t(y)];
     const uint8_t* src = pixels + size_t(y) * size_t(stride);
@@ -46,18 +60,26 @@ std::string encodeGrayPng(const uint8_t* pixels, int width, int height, int stri
     }
   }
 
-  z_stream z{};
-  if (deflateInit2(&z, options.compression_level, Z_DEFLATED, 15, 8,
-                   options.fast_strategy ? Z_RLE : Z_DEFAULT_STRATEGY) != Z_OK)
-    throw Error("PNG encoding: zlib initialisation failed");
-  std::vector<uint8_t> idat(deflateBound(&z, uLong(raw.size())));
+  const int strategy = options.fast_strategy ? Z_RLE : Z_DEFAULT_STRATEGY;
+  z_stream& z = st.z;
+  if (st.level != options.compression_level || st.strategy != strategy) {
+    if (st.level >= 0) deflateEnd(&z);
+    z = z_stream{};
+    st.level = -1;
+    if (deflateInit2(&z, options.compression_level, Z_DEFLATED, 15, 8, strategy) != Z_OK)
+      throw Error("PNG encoding: zlib initialisation failed");
+    st.level = options.compression_level, st.strategy = strategy;
+  } else if (deflateReset(&z) != Z_OK) {
+    throw Error("PNG encoding: zlib reset failed");
+  }
+  std::vector<uint8_t>& idat = st.idat;
+  idat.resize(deflateBound(&z, uLong(raw.size())));
   z.next_in = raw.data();
   z.avail_in = uInt(raw.size());
   z.next_out = idat.data();
   z.avail_out = uInt(idat.size());
   const int rc = deflate(&z, Z_FINISH);
   const size_t compressed = z.total_out;
-  deflateEnd(&z);
   if (rc != Z_STREAM_END) throw Error("PNG encoding: zlib deflate failed");
 
   std::string out;

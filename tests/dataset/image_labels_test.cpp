@@ -11,6 +11,7 @@
 
 #include "dataset_test_util.h"
 #include "flsim/dataset/png_encoder.h"
+#include "flsim/labels/obb_from_pixels.h"
 #include "flsim/labels/place_region.h"
 #include "flsim/scene/ray_scene.h"
 #include "flsim/sonar/frame_io.h"
@@ -185,6 +186,33 @@ TEST(FrameLabels, AssetAtAKnownRelativeYawGivesTheKnownObbAngle) {
     EXPECT_LT((l.obb_pixels->center - l.obb_pose.center).norm(), 40.0) << yaw_deg;
     EXPECT_GT(*l.iou, 0.2) << yaw_deg;
   }
+}
+
+TEST(FrameLabels, OnePassPixelBoxesEqualObbFromPixels) {
+  const SonarConfig sonar = labelSonar();
+  const Scene scene = test::tinyScene(true, 30.0);
+  long compared = 0;
+  for (double x : {-12.0, -8.0, 18.0, 24.0})
+    for (double yaw : {-0.3, 0.0, 0.4}) {
+      const Rendered r = renderFrom(scene, sonar, x, 0.5 * x, x < 0 ? yaw : kPi + yaw);
+      const PixelBoxes b = pixelBoxes(r.frame, scene.assets.size(), 5);
+      const std::vector<long> counts = assetPixelCounts(r.frame, scene.assets.size());
+      EXPECT_EQ(b.pixels, counts);
+      for (size_t j = 0; j < scene.assets.size(); ++j) {
+        const auto ref = obbFromPixels(r.frame, assetInstance(j), 5);
+        ASSERT_EQ(ref.has_value(), b.obbs[j].has_value()) << x << " " << yaw << " " << j;
+        if (!ref) continue;
+        ++compared;
+        // Same rectangle: compare corner sets (the corner order may start elsewhere).
+        for (const auto& c : b.obbs[j]->corners) {
+          double best = 1e9;
+          for (const auto& d : ref->corners) best = std::min(best, (c - d).norm());
+          EXPECT_LT(best, 1e-3) << x << " " << yaw << " " << j;
+        }
+        EXPECT_NEAR(b.obbs[j]->size.prod(), ref->size.prod(), 1e-3 * ref->size.prod());
+      }
+    }
+  EXPECT_GE(compared, 8);
 }
 
 TEST(FrameLabels, KnownPosesGiveKnownRegions) {

@@ -1,6 +1,6 @@
 #pragma once
 // The labels of one rendered dataset image: for every asset its echo pixel count, its OBB from
-// pose (projectObb, the paper's method) and from pixels (obbFromPixels), both clipped to the
+// pose (projectObb, the paper's method) and from pixels (pixelBoxes == obbFromPixels), both clipped to the
 // fan, which of them is written, and the image's place-region class.
 //
 // Clipping rule (docs/dataset.md): a box is clipped to the fan sector intersected with the image
@@ -31,6 +31,16 @@ double convexIou(const Polygon2& a, const Polygon2& b);
 /// The fan sector (apex, arc at R_max over the field of view in `arc_segments` chords)
 /// intersected with the image rectangle [0, W] x [0, H]; convex.
 Polygon2 fanPolygon(const ProjectionModel& model, int arc_segments = 96);
+
+/// Echo pixel counts and OBBs from pixels of every asset in one pass over the fan instance map.
+/// The boxes equal obbFromPixels (labels module) for each asset: the convex hull of a union of
+/// pixel squares is the hull of each row's two end squares, so only those corners go to
+/// cv::minAreaRect. Assets with fewer than `min_pixels` pixels get no box.
+struct PixelBoxes {
+  std::vector<long> pixels;              // per asset (instance 2 + j)
+  std::vector<std::optional<Obb>> obbs;  // per asset
+};
+PixelBoxes pixelBoxes(const SonarFrame& frame, size_t assets, long min_pixels);
 
 /// An OBB after clipping.
 struct ClippedBox {
