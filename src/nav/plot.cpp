@@ -357,10 +357,29 @@ cv::Mat renderPlot(const Plot& plot) {
       text_w = std::max(text_w, cv::getTextSize(e.label, kFont, tick_scale, thin, &baseline).width);
     }
     const int w = pad + swatch + pad + text_w + pad, h = pad + row * static_cast<int>(entries.size()) + pad / 2;
-    const bool rightside = plot.legend == LegendPosition::kTopRight || plot.legend == LegendPosition::kBottomRight;
-    const bool topside = plot.legend == LegendPosition::kTopRight || plot.legend == LegendPosition::kTopLeft;
-    const int bx = rightside ? area.x + area.width - w - pad : area.x + pad;
-    const int by = topside ? area.y + pad : area.y + area.height - h - pad;
+    auto corner = [&](LegendPosition where) {
+      const bool on_right = where == LegendPosition::kTopRight || where == LegendPosition::kBottomRight;
+      const bool on_top = where == LegendPosition::kTopRight || where == LegendPosition::kTopLeft;
+      return cv::Point(on_right ? area.x + area.width - w - pad : area.x + pad,
+                       on_top ? area.y + pad : area.y + area.height - h - pad);
+    };
+    LegendPosition pos = plot.legend;
+    if (pos == LegendPosition::kBest) {
+      // The corner whose box hides the fewest data pixels (darker than the grid).
+      long best = -1;
+      for (LegendPosition c : {LegendPosition::kTopRight, LegendPosition::kTopLeft, LegendPosition::kBottomRight,
+                               LegendPosition::kBottomLeft}) {
+        const cv::Rect r = cv::Rect(corner(c), cv::Size(w, h)) & area;
+        long covered = 0;
+        for (int y = r.y; y < r.y + r.height; ++y) {
+          const cv::Vec3b* row_px = canvas.ptr<cv::Vec3b>(y);
+          for (int x = r.x; x < r.x + r.width; ++x)
+            covered += (row_px[x][0] < 200 || row_px[x][1] < 200 || row_px[x][2] < 200) ? 1 : 0;
+        }
+        if (best < 0 || covered < best) best = covered, pos = c;
+      }
+    }
+    const int bx = corner(pos).x, by = corner(pos).y;
     cv::Rect box = cv::Rect(bx, by, w, h) & cv::Rect(0, 0, plot.width_px, plot.height_px);
     cv::Mat roi = img(box);
     cv::Mat white(roi.size(), roi.type(), kWhite);

@@ -39,6 +39,11 @@ void append(std::string& out, const char* fmt, ...) {
   out.append(buf, static_cast<size_t>(std::clamp(n, 0, static_cast<int>(sizeof buf) - 1)));
 }
 
+// Removes the sign of a zero so files never show "-0.000000" for a value that is exactly 0.
+double unsignedZero(double v) {
+  return v == 0.0 ? 0.0 : v;
+}
+
 // Splits on commas or whitespace runs.
 std::vector<std::string> fields(const std::string& line, bool csv) {
   std::vector<std::string> out;
@@ -100,8 +105,8 @@ std::string formatTrajectoryCsv(const Trajectory& trajectory) {
   out.reserve(trajectory.samples.size() * 128);
   for (const TrajectorySample& s : trajectory.samples)
     append(out, "%.6f,%.6f,%.6f,%.6f,%.9f,%.6f,%.6f,%.9f,%.6f,%d,%s\n", s.t_s, s.pose.x, s.pose.y, s.z,
-           wrapAngle(s.pose.yaw), s.velocity_body_mps.x(), s.velocity_body_mps.y(), s.yaw_rate_rad_s, s.distance_m,
-           s.leg, phaseName(s.phase));
+           wrapAngle(s.pose.yaw), unsignedZero(s.velocity_body_mps.x()), unsignedZero(s.velocity_body_mps.y()),
+           unsignedZero(s.yaw_rate_rad_s), s.distance_m, s.leg, phaseName(s.phase));
   return out;
 }
 

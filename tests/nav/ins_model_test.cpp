@@ -150,7 +150,7 @@ TEST(DeadReckoning, IsExactWithoutErrors) {
 
 TEST(DeadReckoning, DriftsAFewTenthsOfAPercentOfDistanceOnTheShippedMissions) {
   const Scene scene = loadScene(std::string(FLSIM_SOURCE_DIR) + "/scenes/plant.yaml");
-  double sum = 0.0, lo = 1e9, hi = 0.0;
+  double sum = 0.0, lo = 1e9, hi = 0.0, yaw = 0.0;
   int runs = 0;
   for (int i = 1; i <= 3; ++i) {
     const Mission m = loadMission(std::string(FLSIM_SOURCE_DIR) + "/scenes/mission" + std::to_string(i) + ".yaml");
@@ -160,11 +160,13 @@ TEST(DeadReckoning, DriftsAFewTenthsOfAPercentOfDistanceOnTheShippedMissions) {
       sum += d.max_error_percent, ++runs;
       lo = std::min(lo, d.max_error_percent), hi = std::max(hi, d.max_error_percent);
       EXPECT_LT(d.max_yaw_error_rad, degToRad(1.0));
+      yaw = std::max(yaw, d.max_yaw_error_rad);
     }
   }
   const double mean = sum / runs;
-  std::printf("dead-reckoning drift over %d runs: mean %.3f %%, min %.3f %%, max %.3f %% of distance\n", runs, mean, lo,
-              hi);
+  std::printf(
+      "dead-reckoning drift over %d runs: mean %.3f %%, min %.3f %%, max %.3f %% of distance; max yaw error %.3f deg\n",
+      runs, mean, lo, hi, radToDeg(yaw));
   EXPECT_GE(mean, 0.2);
   EXPECT_LE(mean, 0.5);
   EXPECT_GT(lo, 0.03);  // every run drifts ...

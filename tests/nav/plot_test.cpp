@@ -149,6 +149,20 @@ TEST(Plot, EqualAspectKeepsSquaresSquare) {
   EXPECT_NEAR(x1 - x0, y1 - y0, 2);
 }
 
+TEST(Plot, BestLegendCornerAvoidsTheData) {
+  // A diagonal from bottom left to top right leaves the top-left corner free.
+  Plot p;
+  LineSeries l;
+  l.label = "diagonal";
+  l.width_px = 6;
+  for (int i = 0; i <= 10; ++i) l.x.push_back(i), l.y.push_back(i);
+  p.lines.push_back(l);
+  const cv::Mat img = renderPlot(p);
+  const Rgb border{150, 150, 150};
+  EXPECT_GT(countColour(img, cv::Rect(95, 25, 437, 352), border, 2), 100);  // top-left quarter
+  EXPECT_EQ(countColour(img, cv::Rect(533, 25, 437, 352), border, 2), 0);   // top-right quarter
+}
+
 TEST(Plot, IsDeterministic) {
   const cv::Mat a = renderPlot(linePlot()), b = renderPlot(linePlot());
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);

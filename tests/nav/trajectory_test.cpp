@@ -283,7 +283,7 @@ TEST_P(ShippedMission, IsFlyableAndKeepsTheAssetInTheSonarFan) {
     }
     ASSERT_GT(n, 1000u);
     EXPECT_EQ(seen, n) << asset.spec.name;
-    EXPECT_LT(worst, degToRad(10.0));
+    EXPECT_LT(worst, degToRad(0.1));  // the heading points at the asset (brief: < 10 deg)
   }
 }
 

@@ -67,7 +67,8 @@ struct TextAnnotation {
   Rgb color{0, 0, 0};
 };
 
-enum class LegendPosition { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
+/// Legend corner inside the plot area; kBest picks the corner that hides the least data.
+enum class LegendPosition { kBest, kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
 
 /// Everything one plot shows. Ranges default to the data extent plus a 5 % margin (polygons,
 /// bands and texts included).
@@ -80,7 +81,7 @@ struct Plot {
   bool equal_aspect{false};  // one data unit is as many pixels on both axes (maps)
   bool grid{true};
   std::optional<std::pair<double, double>> x_range, y_range;  // [min, max], min < max
-  LegendPosition legend{LegendPosition::kTopRight};
+  LegendPosition legend{LegendPosition::kBest};
   std::vector<PolygonShape> polygons;
   std::vector<LineSeries> lines;
   std::vector<ScatterSeries> scatters;
