@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "flsim/nav/mission.h"
@@ -19,6 +20,11 @@ constexpr double kGridStep = 0.02;
 // Shorter transits and smaller turns are skipped [m, rad].
 constexpr double kMinTransit = 1e-3;
 constexpr double kMinTurn = 1e-6;
+// Horizontal clearance [m] the vehicle keeps from any asset it is not above (its hull is about
+// 1.5 m long; its reference point is the centre).
+constexpr double kCollisionClearance = 1.0;
+// Vertical margin [m]: an asset whose top is this far below the vehicle is flown over safely.
+constexpr double kOverflightMargin = 0.5;
 
 Vector2 rotate(const Vector2& v, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
@@ -386,6 +392,28 @@ class Planner {
   int leg_{0};
 };
 
+// Throws naming the leg when the vehicle would pass through an asset: closer than
+// kCollisionClearance to a footprint whose top is not at least kOverflightMargin below it.
+void checkClearance(const Mission& mission, const Scene& scene, const Trajectory& traj) {
+  for (const AssetModel& a : scene.assets) {
+    const double top = a.spec.pose.z + a.mesh.max().cast<double>().z();
+    const Pose2 X_MA{a.spec.pose.x, a.spec.pose.y, a.spec.pose.yaw};
+    for (const TrajectorySample& s : traj.samples) {
+      if (s.z >= top + kOverflightMargin) break;  // z is the same for every sample
+      if (distanceToFootprint({s.pose.x, s.pose.y}, X_MA, a.footprint_m) >= kCollisionClearance) continue;
+      const MissionLeg& leg = mission.legs[static_cast<size_t>(s.leg)];
+      const std::string where = leg.where.empty() ? (mission.source.empty() ? "mission" : mission.source + ":") +
+                                                        std::string(" legs[") + std::to_string(s.leg) + "]"
+                                                  : leg.where;
+      char at[96];
+      std::snprintf(at, sizeof at, "(%.1f, %.1f) at t = %.1f s", s.pose.x, s.pose.y, s.t_s);
+      throw Error(where + ": the path passes within " + formatNumber(kCollisionClearance) + " m of asset '" +
+                  a.spec.name + "' " + at + ", below its top (altitude " + formatNumber(mission.altitude_m) +
+                  " m); add a goto waypoint round it or increase the standoff");
+    }
+  }
+}
+
 }  // namespace
 
 Trajectory generateTrajectory(const Mission& mission, const Scene& scene) {
@@ -432,6 +460,7 @@ Trajectory generateTrajectory(const Mission& mission, const Scene& scene) {
     out.leg = pr.leg;
     out.phase = after_end ? MotionPhase::kHold : pr.phase;
   }
+  checkClearance(mission, scene, traj);
   return traj;
 }
 

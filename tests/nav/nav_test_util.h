@@ -18,11 +18,11 @@ inline Scene makeTestScene() {
   scene.description.seabed.depth_m = 30.0;
   AssetSpec box;
   box.name = "box";
-  box.pose.x = 10.0, box.pose.y = 5.0, box.pose.yaw = degToRad(30.0);
+  box.pose.x = 10.0, box.pose.y = 5.0, box.pose.z = -30.0, box.pose.yaw = degToRad(30.0);  // on the seabed
   addAsset(scene, box, makeBoxMesh(4.0, 2.0, 2.0), Material{});
   AssetSpec post;
   post.name = "post";
-  post.pose.x = -20.0, post.pose.y = 0.0;
+  post.pose.x = -20.0, post.pose.y = 0.0, post.pose.z = -30.0;
   addAsset(scene, post, makeBoxMesh(1.0, 1.0, 3.0), Material{});
   return scene;
 }

@@ -222,6 +222,25 @@ TEST(Trajectory, ZeroLengthLegsTakeNoTime) {
   EXPECT_EQ(t.distance(), 0.0);
 }
 
+TEST(Trajectory, RefusesToFlyThroughAnAsset) {
+  const Scene scene = makeTestScene();
+  Mission m = makeTestMission();
+  // Straight from the start through the box (2 m tall) to its far side, at 1 m altitude.
+  m.altitude_m = 1.0;
+  m.legs = {test::gotoLeg(25.0, 5.0)};
+  m.legs[0].where = "m.yaml: legs[0]";
+  try {
+    generateTrajectory(m, scene);
+    FAIL() << "flew through the box";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("m.yaml: legs[0]: the path passes within 1 m of asset 'box'"), std::string::npos) << what;
+  }
+  // High enough above it (box top at seabed + 2 m, vehicle at + 3 m), the same leg is fine.
+  m.altitude_m = 3.0;
+  EXPECT_NO_THROW(generateTrajectory(m, scene));
+}
+
 TEST(Trajectory, DistanceToFootprint) {
   const Pose2 A{10.0, 5.0, kPi / 2};  // footprint 4 x 2 rotated: 2 m wide in x, 4 m in y
   EXPECT_DOUBLE_EQ(distanceToFootprint({10.0, 5.0}, A, {4.0, 2.0}), 0.0);

@@ -47,8 +47,9 @@ struct Trajectory {
 };
 
 /// Generates the ground truth of `mission` in `scene` (asset poses and footprints, seabed z).
-/// Throws Error naming the leg for an unknown asset or a leg that cannot be flown (e.g. a goto
-/// to the current position is allowed and takes no time). Deterministic: same input, same
+/// Throws Error naming the leg for an unknown asset or for a path that passes within 1 m of an
+/// asset's footprint below the asset's top + 0.5 m (route round it with goto legs). A leg that
+/// goes nowhere (goto the current position) takes no time. Deterministic: same input, same
 /// output bits.
 Trajectory generateTrajectory(const Mission& mission, const Scene& scene);
 
