@@ -364,7 +364,7 @@ fs::path writeCliConfig(const fs::path& dir) {
   std::ofstream c(dir / "dataset.yaml");
   c << "scene: " << (fs::path(FLSIM_SOURCE_DIR) / "scenes" / "plant.yaml").string() << "\n"
     << "sonar: sonar.yaml\nassets: [manifold]\nseed: 3\n"
-    << "grid: {spacing_m: 1.0, min_distance_m: 4, max_distance_m: 12, altitudes_m: [3], view_offsets_deg: [0, -15, 15]}\n"
+    << "grid: {spacing_m: 1.25, min_distance_m: 4, max_distance_m: 12, altitudes_m: [3], view_offsets_deg: [0, -15, 15]}\n"
     << "labels: {min_visible_pixels: 5}\nnone: {ratio: 0.05}\n";
   return dir / "dataset.yaml";
 }
