@@ -48,6 +48,7 @@ nlohmann::json sonarConfigJson(const SonarConfig& c) {
                         {"tvg_spreading_exponent", g.tvg_spreading_exponent},
                         {"footprint_spreading", g.footprint_spreading},
                         {"max_footprint_m", g.max_footprint_m},
+                        {"max_asset_footprint_m", g.max_asset_footprint_m},
                         {"azimuth_leakage", g.azimuth_leakage},
                         {"azimuth_beamwidth_deg", radToDeg(g.azimuth_beamwidth_rad)},
                         {"sidelobe_db", g.sidelobe_db},

@@ -183,6 +183,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const float rmin = float(config_.min_range_m), rmax = float(config_.max_range_m);
   const float dtheta = beam_dtheta_[size_t(beam)];
   const float max_fp = float(im.max_footprint_m);
+  const float max_fp_asset = float(std::min(im.max_footprint_m, im.max_asset_footprint_m));
   const float inv_cell = float(1.0 / im.speckle_cell_m);
   const float half_c = std::cos(0.5f * dphi_), half_s = std::sin(0.5f * dphi_);
   const SeabedTexture& texture = scene_.seabedTexture();
@@ -233,8 +234,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       const float a = nd * half_c - ne * half_s, b = nd * half_c + ne * half_s;
       const float ra = a * nd > 1e-9f ? t * nd / a : t + max_fp;
       const float rb = b * nd > 1e-9f ? t * nd / b : t + max_fp;
-      h.lo = std::max(std::min(ra, rb), t - max_fp);
-      h.hi = std::min(std::max(ra, rb), t + max_fp);
+      // Assets are small and made of many parts: a grazed face must not smear far in range.
+      const float cap = surf.textured ? max_fp : max_fp_asset;
+      h.lo = std::max(std::min(ra, rb), t - cap);
+      h.hi = std::min(std::max(ra, rb), t + cap);
       // Azimuth extent (small: one sub-beam), linearised.
       const float na = nx * (R(0, 0) * az_x_[i] + R(0, 1) * az_y_[i]) + ny * (R(1, 0) * az_x_[i] + R(1, 1) * az_y_[i]) +
                        nz * (R(2, 0) * az_x_[i] + R(2, 1) * az_y_[i]);
@@ -257,8 +260,8 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   });
 
   // Pass 2: deposit each echo over its range footprint. Where an elevation neighbour hit a
-  // different surface (an edge), the footprint stops halfway to that neighbour's range, so an
-  // echo does not bleed past the end of the object that made it.
+  // different surface (an edge: a pipe in front of the seabed), the footprint stops halfway to
+  // that neighbour's range, so an echo does not bleed past the end of the object that made it.
   const float fbins = float(bins_);
   for (int r = 0; r < rays_per_beam_; ++r) {
     const BeamHit& h = hits[size_t(r)];
@@ -268,7 +271,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     for (int side = -1; side <= 1; side += 2) {
       if (k + side < 0 || k + side >= E) continue;
       const BeamHit& n = hits[size_t(r + side)];
-      if (n.geom == h.geom) continue;
+      if (n.geom == h.geom) continue;  // same surface: its footprint takes over where this one ends
       const float limit = n.geom < 0 ? h.t + max_fp : 0.5f * (h.t + n.t);
       if (limit > h.t)
         hi = std::min(hi, std::max(limit, h.t));

@@ -63,6 +63,8 @@ void SonarConfig::validate(const std::string& w) const {
       wi, "tvg_spreading_exponent", "must be in [0, 6]", im.tvg_spreading_exponent);
   check(std::isfinite(im.max_footprint_m) && im.max_footprint_m > 0.0, wi, "max_footprint_m", "must be > 0",
         im.max_footprint_m);
+  check(std::isfinite(im.max_asset_footprint_m) && im.max_asset_footprint_m > 0.0, wi, "max_asset_footprint_m",
+        "must be > 0", im.max_asset_footprint_m);
   check(std::isfinite(im.azimuth_beamwidth_rad) && im.azimuth_beamwidth_rad > 0.0 &&
             im.azimuth_beamwidth_rad < degToRad(30.0),
         wi, "azimuth_beamwidth_deg", "must be in (0, 30)", radToDeg(im.azimuth_beamwidth_rad));

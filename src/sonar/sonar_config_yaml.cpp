@@ -61,6 +61,7 @@ SonarConfig parseSonarConfig(const YAML::Node& node, const std::string& where) {
     g.tvg_spreading_exponent = im.number("tvg_spreading_exponent", g.tvg_spreading_exponent);
     g.footprint_spreading = im.boolean("footprint_spreading", g.footprint_spreading);
     g.max_footprint_m = im.number("max_footprint_m", g.max_footprint_m);
+    g.max_asset_footprint_m = im.number("max_asset_footprint_m", g.max_asset_footprint_m);
     g.azimuth_leakage = im.boolean("azimuth_leakage", g.azimuth_leakage);
     g.azimuth_beamwidth_rad = degKey(im, "azimuth_beamwidth_deg", g.azimuth_beamwidth_rad);
     g.sidelobe_db = im.number("sidelobe_db", g.sidelobe_db);

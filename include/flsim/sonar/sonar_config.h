@@ -30,7 +30,8 @@ struct SonarImaging {
   // Spread each ray's echo over the range extent of its footprint on the surface (removes the
   // range stripes a finite number of elevation rays leaves on a grazed seabed).
   bool footprint_spreading{true};
-  double max_footprint_m{2.0};  // [m] cap on one ray's range extent
+  double max_footprint_m{2.0};         // [m] cap on one ray's range extent on the seabed
+  double max_asset_footprint_m{0.25};  // [m] the same on assets (grazed faces of small parts)
   // Azimuth beam pattern: Gaussian main lobe of this two-way -3 dB width, plus a side-lobe
   // floor at sidelobe_db spread over +-sidelobe_beams beams (the arcs bright targets draw).
   bool azimuth_leakage{true};
