@@ -1,5 +1,6 @@
 #include "flsim/sonar/projection.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace flsim {
@@ -86,13 +87,24 @@ Obb projectObb(const Isometry3& X_MS, const Isometry3& X_MA, const Vector2& foot
   obb.center = projectPoint(model, p);
   const Eigen::Matrix<double, 2, 3> J = projectionJacobian(model, p);
   const Vector2 ax = J * X_SA.linear().col(0);  // image direction of the asset's x axis
-  const Vector2 ay = J * X_SA.linear().col(1);
   double angle = std::atan2(ax.y(), ax.x());
   // Modulo pi into [-pi/2, pi/2): the box is the same after a half turn.
   if (angle >= kPi / 2) angle -= kPi;
   if (angle < -kPi / 2) angle += kPi;
   obb.angle = angle;
-  obb.size = Vector2(footprint_m.x() * ax.norm(), footprint_m.y() * ay.norm());
+  // Size: the rectangle along the projected x axis, centred on the projected origin, that
+  // encloses the four projected footprint corners. With beta_u != beta_v (and the fan's
+  // curvature) the footprint projects to a skewed quadrilateral, so the sides are not simply
+  // |J a_x| L and |J a_y| W.
+  const Vector2 e1(std::cos(angle), std::sin(angle)), e2(-e1.y(), e1.x());
+  double half_w = 0.0, half_h = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const Vector3 corner_A((c & 1 ? 0.5 : -0.5) * footprint_m.x(), (c & 2 ? 0.5 : -0.5) * footprint_m.y(), 0.0);
+    const Vector2 d = projectPoint(model, X_SA * corner_A) - obb.center;
+    half_w = std::max(half_w, std::abs(d.dot(e1)));
+    half_h = std::max(half_h, std::abs(d.dot(e2)));
+  }
+  obb.size = Vector2(2.0 * half_w, 2.0 * half_h);
   obb.updateCorners();
   return obb;
 }

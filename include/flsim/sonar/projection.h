@@ -64,8 +64,9 @@ struct Obb {
 
 /// The OBB of an asset from its pose (DESIGN.md "OBB from pose"): centre = projection of the
 /// asset origin in S (X_SA = X_MS^-1 X_MA); angle = image direction of the asset's x axis,
-/// modulo pi; size = footprint (x, y extents in the asset frame) scaled by the local pixel
-/// scale (the Jacobian of the projection at the origin). Allocation-free.
+/// modulo pi; size = the smallest rectangle along that direction, centred on the projected
+/// origin, enclosing the four projected corners of the footprint (x, y extents in the asset
+/// frame, at the origin's height). Allocation-free.
 Obb projectObb(const Isometry3& X_MS, const Isometry3& X_MA, const Vector2& footprint_m, const ProjectionModel& model);
 
 /// The 2 x 3 Jacobian d(u, v)/d(p_S) of projectPoint at p_S.
