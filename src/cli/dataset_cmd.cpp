@@ -69,10 +69,10 @@ void runDataset(const DatasetArgs& a) {
 
   const PosePlan& plan = generator.plan();
   long discarded = 0;
-  for (int r = 0; r < kNumDiscardReasons; ++r) discarded += plan.discarded_object[size_t(r)] + plan.discarded_none[size_t(r)];
+  for (int r = 0; r < kNumDiscardReasons; ++r)
+    discarded += plan.discarded_object[size_t(r)] + plan.discarded_none[size_t(r)];
   std::printf("flsim dataset: %zu images planned (%ld grid points; %ld poses discarded for collisions)%s\n",
-              plan.poses.size(), plan.grid_points, discarded,
-              shard.count > 1 ? (", shard " + a.shard).c_str() : "");
+              plan.poses.size(), plan.grid_points, discarded, shard.count > 1 ? (", shard " + a.shard).c_str() : "");
   std::fflush(stdout);
 
   std::unique_ptr<ProgressReporter> progress;
@@ -108,7 +108,8 @@ void addDatasetCommand(CLI::App& app) {
       "dataset", "render a labelled dataset (YOLO OBB detection + place-region classification) from pose grids");
   cmd->add_option("--config", a->config, "dataset YAML file (see scenes/dataset_plant.yaml)");
   cmd->add_option("--out", a->out, "output directory (must not exist or be empty, unless --resume)");
-  a->seed_opt = cmd->add_option("--seed", a->seed, "seed of poses' jitter, splits and rendering (overrides the config)");
+  a->seed_opt =
+      cmd->add_option("--seed", a->seed, "seed of poses' jitter, splits and rendering (overrides the config)");
   cmd->add_option("--obb-source", a->obb_source, "OBB written to the YOLO labels: pose (default) or pixels");
   a->previews_opt = cmd->add_option("--previews", a->previews, "write N preview images with the labels drawn")
                         ->check(CLI::Range(0, 100000));
@@ -178,8 +179,8 @@ void datasetBench(const BenchContext& ctx, nlohmann::json& report) {
   };
   const PngOptions png = config.output.png;
   size_t fast_bytes = 0, cv_bytes = 0, zlib_bytes = 0;
-  const double fast_ms =
-      encodeMs([&] { return encodeGrayPng(frame.fan.data(), frame.width, frame.height, frame.width, png); }, fast_bytes);
+  const double fast_ms = encodeMs(
+      [&] { return encodeGrayPng(frame.fan.data(), frame.width, frame.height, frame.width, png); }, fast_bytes);
   const double cv_ms = encodeMs([&] { return encodePng(fan, png); }, cv_bytes);
   const double zlib_ms = encodeMs([&] { return encodePng(fan, PngOptions{6, false}); }, zlib_bytes);
 

@@ -13,14 +13,19 @@ namespace flsim {
 
 const char* splitName(Split s) {
   switch (s) {
-    case Split::kTrain: return "train";
-    case Split::kVal: return "val";
-    case Split::kTest: return "test";
+    case Split::kTrain:
+      return "train";
+    case Split::kVal:
+      return "val";
+    case Split::kTest:
+      return "test";
   }
   return "?";
 }
 
-const char* obbSourceName(ObbSource s) { return s == ObbSource::kPose ? "pose" : "pixels"; }
+const char* obbSourceName(ObbSource s) {
+  return s == ObbSource::kPose ? "pose" : "pixels";
+}
 
 ObbSource parseObbSource(const std::string& text, const std::string& where) {
   if (text == "pose") return ObbSource::kPose;
@@ -36,7 +41,9 @@ std::string resolve(const std::string& base_dir, const std::string& p) {
 }
 
 // "cfg.yaml: grid.spacing_m", the shape YamlMap uses for file-level keys.
-std::string key(const std::string& where, const std::string& field) { return where + ": " + field; }
+std::string key(const std::string& where, const std::string& field) {
+  return where + ": " + field;
+}
 
 }  // namespace
 
@@ -93,11 +100,12 @@ void DatasetConfig::validate(const std::string& where) const {
             key(where, std::string("splits.") + splitName(Split(s))) + ": must be in [0, 1], got " + formatNumber(v));
     sum += v;
   }
-  require(std::abs(sum - 1.0) < 1e-9, key(where, "splits") + ": train + val + test must be 1, got " + formatNumber(sum));
+  require(std::abs(sum - 1.0) < 1e-9,
+          key(where, "splits") + ": train + val + test must be 1, got " + formatNumber(sum));
   require(splits.share[0] > 0.0, key(where, "splits.train") + ": must be > 0");
 
-  require(labels.min_visible_pixels >= 1, key(where, "labels.min_visible_pixels") + ": must be >= 1, got " +
-                                              std::to_string(labels.min_visible_pixels));
+  require(labels.min_visible_pixels >= 1,
+          key(where, "labels.min_visible_pixels") + ": must be >= 1, got " + std::to_string(labels.min_visible_pixels));
   require(std::isfinite(labels.min_visible_fraction) && labels.min_visible_fraction > 0.0 &&
               labels.min_visible_fraction <= 1.0,
           key(where, "labels.min_visible_fraction") + ": must be in (0, 1], got " +
@@ -123,8 +131,8 @@ void DatasetConfig::validateAgainst(const Scene& scene, const SonarConfig& sonar
                   scene_path + " (it has " + names + ")");
     }
     for (size_t k = 0; k < i; ++k)
-      require(assets[k] != assets[i], key(where, "assets[" + std::to_string(i) + "]") + ": duplicate asset \"" +
-                                          assets[i] + "\"");
+      require(assets[k] != assets[i],
+              key(where, "assets[" + std::to_string(i) + "]") + ": duplicate asset \"" + assets[i] + "\"");
   }
   const double max_d = grid.maxDistance(sonar.max_range_m);
   require(max_d >= grid.min_distance_m, key(where, "grid.min_distance_m") + ": " + formatNumber(grid.min_distance_m) +
@@ -147,35 +155,34 @@ nlohmann::json DatasetConfig::toJson(const SonarConfig& sonar) const {
   nlohmann::json none_j = {{"ratio", none.ratio}};
   if (none.per_split)
     none_j = {{"train", (*none.per_split)[0]}, {"val", (*none.per_split)[1]}, {"test", (*none.per_split)[2]}};
-  return {
-      {"scene", scene_path},
-      {"sonar", sonar_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(sonar_path)},
-      {"assets", assets},
-      {"seed", seed},
-      {"grid",
-       {{"spacing_m", grid.spacing_m},
-        {"min_distance_m", grid.min_distance_m},
-        {"max_distance_m", grid.maxDistance(sonar.max_range_m)},
-        {"altitudes_m", grid.altitudes_m},
-        {"view_offsets_deg", views},
-        {"vehicle_radius_m", grid.vehicle_radius_m}}},
-      {"jitter",
-       {{"position_m", jitter.position_m},
-        {"yaw_deg", radToDeg(jitter.yaw_rad)},
-        {"altitude_m", jitter.altitude_m},
-        {"tilt_deg", radToDeg(jitter.tilt_rad)}}},
-      {"none", none_j},
-      {"splits", {{"train", splits.share[0]}, {"val", splits.share[1]}, {"test", splits.share[2]}}},
-      {"labels",
-       {{"obb_source", obbSourceName(labels.obb_source)},
-        {"min_visible_pixels", labels.min_visible_pixels},
-        {"min_visible_fraction", labels.min_visible_fraction},
-        {"keep_empty_views", labels.keep_empty_views}}},
-      {"output",
-       {{"previews", output.previews},
-        {"dota", output.dota},
-        {"png_level", output.png.compression_level},
-        {"png_rle", output.png.fast_strategy}}}};
+  return {{"scene", scene_path},
+          {"sonar", sonar_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(sonar_path)},
+          {"assets", assets},
+          {"seed", seed},
+          {"grid",
+           {{"spacing_m", grid.spacing_m},
+            {"min_distance_m", grid.min_distance_m},
+            {"max_distance_m", grid.maxDistance(sonar.max_range_m)},
+            {"altitudes_m", grid.altitudes_m},
+            {"view_offsets_deg", views},
+            {"vehicle_radius_m", grid.vehicle_radius_m}}},
+          {"jitter",
+           {{"position_m", jitter.position_m},
+            {"yaw_deg", radToDeg(jitter.yaw_rad)},
+            {"altitude_m", jitter.altitude_m},
+            {"tilt_deg", radToDeg(jitter.tilt_rad)}}},
+          {"none", none_j},
+          {"splits", {{"train", splits.share[0]}, {"val", splits.share[1]}, {"test", splits.share[2]}}},
+          {"labels",
+           {{"obb_source", obbSourceName(labels.obb_source)},
+            {"min_visible_pixels", labels.min_visible_pixels},
+            {"min_visible_fraction", labels.min_visible_fraction},
+            {"keep_empty_views", labels.keep_empty_views}}},
+          {"output",
+           {{"previews", output.previews},
+            {"dota", output.dota},
+            {"png_level", output.png.compression_level},
+            {"png_rle", output.png.fast_strategy}}}};
 }
 
 DatasetConfig parseDatasetConfig(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
@@ -202,8 +209,8 @@ DatasetConfig parseDatasetConfig(const YAML::Node& node, const std::string& wher
     if (m.has("altitudes_m")) {
       // One number or a list.
       const YAML::Node a = m.child("altitudes_m");
-      g.altitudes_m = a.IsScalar() ? std::vector<double>{yamlNumber(a, m.where("altitudes_m"))}
-                                   : m.numbers("altitudes_m");
+      g.altitudes_m =
+          a.IsScalar() ? std::vector<double>{yamlNumber(a, m.where("altitudes_m"))} : m.numbers("altitudes_m");
     }
     if (m.has("view_offsets_deg")) {
       g.view_offsets_rad.clear();

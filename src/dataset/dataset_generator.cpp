@@ -2,10 +2,10 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
-#include <unistd.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -64,7 +64,9 @@ std::string hex64(uint64_t v) {
   return b;
 }
 
-double round3(double x) { return std::round(x * 1000.0) / 1000.0; }
+double round3(double x) {
+  return std::round(x * 1000.0) / 1000.0;
+}
 
 json pointsJson(const std::array<Vector2, 4>& c) {
   json a = json::array();
@@ -195,7 +197,8 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
   // Counters.
   std::array<long, kNumSplits> images{}, none_images{};
   std::array<std::vector<long>, kNumSplits> objects, regions;
-  for (int s = 0; s < kNumSplits; ++s) objects[size_t(s)].assign(detect.size(), 0), regions[size_t(s)].assign(region.size(), 0);
+  for (int s = 0; s < kNumSplits; ++s)
+    objects[size_t(s)].assign(detect.size(), 0), regions[size_t(s)].assign(region.size(), 0);
   std::map<std::string, long> dropped;
   std::vector<double> ious;
   std::string metadata;
@@ -243,7 +246,8 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
   out.complete = out.finished == out.planned;
 
   // Per-split summaries.
-  json counts = json::object(), obj_counts = json::object(), region_counts = json::object(), none_counts = json::object();
+  json counts = json::object(), obj_counts = json::object(), region_counts = json::object(),
+       none_counts = json::object();
   json missing = json::object();
   long total = 0;
   for (int s = 0; s < kNumSplits; ++s) {
@@ -312,7 +316,8 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
   }
 
   json& m = out.manifest;
-  for (const char* key : {"format", "flsim_version", "config", "sonar_config", "sonar_config_hash", "image", "scene", "classes"})
+  for (const char* key :
+       {"format", "flsim_version", "config", "sonar_config", "sonar_config_hash", "image", "scene", "classes"})
     m[key] = plan.at(key);
   m["planning"] = plan.at("planning");
   m["counts"] = {{"images", counts},
@@ -382,11 +387,12 @@ DatasetGenerator::DatasetGenerator(const Scene& scene, const SonarConfig& sonar,
   sonar_hash_ = hex64(fnv1a64(sonar_json.dump()));
   json assets = json::array();
   for (const auto& a : scene.assets)
-    assets.push_back({{"name", a.spec.name},
-                      {"class", a.spec.class_name},
-                      {"pose", {{"x", a.spec.pose.x}, {"y", a.spec.pose.y}, {"z", a.spec.pose.z},
-                                {"yaw_deg", radToDeg(a.spec.pose.yaw)}}},
-                      {"footprint_m", {a.footprint_m.x(), a.footprint_m.y()}}});
+    assets.push_back(
+        {{"name", a.spec.name},
+         {"class", a.spec.class_name},
+         {"pose",
+          {{"x", a.spec.pose.x}, {"y", a.spec.pose.y}, {"z", a.spec.pose.z}, {"yaw_deg", radToDeg(a.spec.pose.yaw)}}},
+         {"footprint_m", {a.footprint_m.x(), a.footprint_m.y()}}});
   auto reasons = [](const std::array<long, kNumDiscardReasons>& c) {
     json j = json::object();
     for (int r = 0; r < kNumDiscardReasons; ++r) j[discardReasonName(DiscardReason(r))] = c[size_t(r)];
@@ -397,26 +403,25 @@ DatasetGenerator::DatasetGenerator(const Scene& scene, const SonarConfig& sonar,
   };
   json poses = json::array();
   for (const auto& p : plan_.poses) poses.push_back({p.name, splitName(p.split)});
-  const json plan = {
-      {"format", kFormat},
-      {"flsim_version", FLSIM_VERSION},
-      {"config", config_.toJson(sonar_)},
-      {"sonar_config", sonar_json},
-      {"sonar_config_hash", sonar_hash_},
-      {"image", {{"width_px", sonar_.image_width_px}, {"height_px", sonar_.image_height_px}}},
-      {"scene", {{"path", scene.description.source}, {"assets", assets}}},
-      {"classes", {{"detect", labeler_.detectClasses()}, {"region", labeler_.regionClasses()}}},
-      {"planning",
-       {{"grid_points", plan_.grid_points},
-        {"object_poses", per_split(plan_.object_poses)},
-        {"none_poses_requested", per_split(plan_.none_requested)},
-        {"none_poses", per_split(plan_.none_planned)},
-        {"none_candidates", plan_.none_candidates},
-        {"none_candidates_seeing_an_asset", plan_.none_rejected_visible},
-        {"discarded_object_poses", reasons(plan_.discarded_object)},
-        {"discarded_none_poses", reasons(plan_.discarded_none)},
-        {"images_planned", long(plan_.poses.size())}}},
-      {"poses", poses}};
+  const json plan = {{"format", kFormat},
+                     {"flsim_version", FLSIM_VERSION},
+                     {"config", config_.toJson(sonar_)},
+                     {"sonar_config", sonar_json},
+                     {"sonar_config_hash", sonar_hash_},
+                     {"image", {{"width_px", sonar_.image_width_px}, {"height_px", sonar_.image_height_px}}},
+                     {"scene", {{"path", scene.description.source}, {"assets", assets}}},
+                     {"classes", {{"detect", labeler_.detectClasses()}, {"region", labeler_.regionClasses()}}},
+                     {"planning",
+                      {{"grid_points", plan_.grid_points},
+                       {"object_poses", per_split(plan_.object_poses)},
+                       {"none_poses_requested", per_split(plan_.none_requested)},
+                       {"none_poses", per_split(plan_.none_planned)},
+                       {"none_candidates", plan_.none_candidates},
+                       {"none_candidates_seeing_an_asset", plan_.none_rejected_visible},
+                       {"discarded_object_poses", reasons(plan_.discarded_object)},
+                       {"discarded_none_poses", reasons(plan_.discarded_none)},
+                       {"images_planned", long(plan_.poses.size())}}},
+                     {"poses", poses}};
   plan_bytes_ = plan.dump(1) + "\n";
 }
 
@@ -476,7 +481,8 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
   } else {
     std::string existing;
     if (!readFileIfExists(state / "plan.json", existing))
-      throw Error(out.string() + ": no interrupted flsim dataset here (" + kStateDir + "/plan.json missing); run without --resume");
+      throw Error(out.string() + ": no interrupted flsim dataset here (" + kStateDir +
+                  "/plan.json missing); run without --resume");
     if (existing != plan_bytes_)
       throw Error(out.string() + ": the config, seed, scene or flsim version differ from the run being resumed");
     std::string run_bytes;
@@ -485,12 +491,14 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
       writeFileAtomic(state / "run.json", run_bytes);
     }
     if (run_bytes != runJson(shard))
-      throw Error(out.string() + ": was written as shard " + (run_bytes.empty() ? std::string("?") : json::parse(run_bytes).value("shard", "?")) +
+      throw Error(out.string() + ": was written as shard " +
+                  (run_bytes.empty() ? std::string("?") : json::parse(run_bytes).value("shard", "?")) +
                   ", resume it with the same --shard");
   }
   DirectoryLock lock(out);
   if (opt.resume)  // a killed run can leave temporaries; finished files are never torn
-    for (auto it = fs::recursive_directory_iterator(out, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    for (auto it = fs::recursive_directory_iterator(out, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
       if (it->is_regular_file() && isStaleTemporary(it->path())) fs::remove(it->path(), ec);
   createLayout(out, config_.output.dota);
 
@@ -558,19 +566,18 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
         for (const AssetLabel& l : labels.assets) {
           const AssetModel& a = scene_.assets[size_t(l.asset)];
           const bool near = l.obb_pose.in_view || l.pixels > 0;
-          assets.push_back(
-              {{"name", a.spec.name},
-               {"class", detect_names[size_t(l.class_id)]},
-               {"class_id", l.class_id},
-               {"pixels", l.pixels},
-               {"visible", l.visible},
-               {"in_view", l.obb_pose.in_view},
-               {"status", l.visible ? labelStatusName(l.status) : "few_pixels"},
-               {"obb_pose", near ? obbRoundedJson(l.obb_pose) : json(nullptr)},
-               {"obb_pixels", l.obb_pixels ? obbRoundedJson(*l.obb_pixels) : json(nullptr)},
-               {"box_pose", near ? boxJson(l.pose_box, l.obb_pose) : json(nullptr)},
-               {"box_pixels", l.pixel_box ? boxJson(*l.pixel_box, *l.obb_pixels) : json(nullptr)},
-               {"iou_pose_pixels", l.iou ? json(std::round(*l.iou * 1e6) / 1e6) : json(nullptr)}});
+          assets.push_back({{"name", a.spec.name},
+                            {"class", detect_names[size_t(l.class_id)]},
+                            {"class_id", l.class_id},
+                            {"pixels", l.pixels},
+                            {"visible", l.visible},
+                            {"in_view", l.obb_pose.in_view},
+                            {"status", l.visible ? labelStatusName(l.status) : "few_pixels"},
+                            {"obb_pose", near ? obbRoundedJson(l.obb_pose) : json(nullptr)},
+                            {"obb_pixels", l.obb_pixels ? obbRoundedJson(*l.obb_pixels) : json(nullptr)},
+                            {"box_pose", near ? boxJson(l.pose_box, l.obb_pose) : json(nullptr)},
+                            {"box_pixels", l.pixel_box ? boxJson(*l.pixel_box, *l.obb_pixels) : json(nullptr)},
+                            {"iou_pose_pixels", l.iou ? json(std::round(*l.iou * 1e6) / 1e6) : json(nullptr)}});
         }
         json pose_info = {{"kind", p.kind == PoseKind::kObject ? "object" : "none"},
                           {"altitude_m", p.altitude_m},
@@ -653,7 +660,8 @@ RunSummary mergeDatasetShards(const fs::path& out_arg, const std::vector<fs::pat
     seen[size_t(specs[i].index)] = int(i);
   }
   for (int i = 0; i < n; ++i)
-    if (seen[size_t(i)] < 0) throw Error("dataset merge: shard " + std::to_string(i) + "/" + std::to_string(n) + " missing");
+    if (seen[size_t(i)] < 0)
+      throw Error("dataset merge: shard " + std::to_string(i) + "/" + std::to_string(n) + " missing");
 
   const json plan = json::parse(plan_bytes);
   const json& poses = plan.at("poses");

@@ -22,7 +22,9 @@ double polygonArea(const Polygon2& p) {
 
 namespace {
 
-double cross(const Vector2& a, const Vector2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vector2& a, const Vector2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 double signedArea(const Polygon2& p) {
   double a = 0.0;
@@ -99,8 +101,8 @@ ClippedBox clipBox(const Obb& box, const Polygon2& region, double width, double 
     c.corners_px = r.corners;
   }
   for (size_t i = 0; i < 4; ++i)
-    c.corners[i] = Vector2(std::clamp(c.corners_px[i].x() / width, 0.0, 1.0),
-                           std::clamp(c.corners_px[i].y() / height, 0.0, 1.0));
+    c.corners[i] =
+        Vector2(std::clamp(c.corners_px[i].x() / width, 0.0, 1.0), std::clamp(c.corners_px[i].y() / height, 0.0, 1.0));
   return c;
 }
 
@@ -154,9 +156,12 @@ PixelBoxes pixelBoxes(const SonarFrame& f, size_t assets, long min_pixels) {
 
 const char* labelStatusName(LabelStatus s) {
   switch (s) {
-    case LabelStatus::kWritten: return "written";
-    case LabelStatus::kTooFewPixels: return "few_pixels";
-    case LabelStatus::kClippedAway: return "clipped";
+    case LabelStatus::kWritten:
+      return "written";
+    case LabelStatus::kTooFewPixels:
+      return "few_pixels";
+    case LabelStatus::kClippedAway:
+      return "clipped";
   }
   return "?";
 }
@@ -227,7 +232,8 @@ std::string FrameLabeler::dotaText(const ImageLabels& labels) const {
     for (char& ch : name)
       if (ch == ' ' || ch == '\t') ch = '_';
     double p[8];
-    for (size_t i = 0; i < 4; ++i) p[2 * i] = b.corners[i].x() * projection_.width, p[2 * i + 1] = b.corners[i].y() * projection_.height;
+    for (size_t i = 0; i < 4; ++i)
+      p[2 * i] = b.corners[i].x() * projection_.width, p[2 * i + 1] = b.corners[i].y() * projection_.height;
     std::snprintf(line, sizeof line, "%.2f %.2f %.2f %.2f %.2f %.2f %.2f %.2f %s %d\n", p[0], p[1], p[2], p[3], p[4],
                   p[5], p[6], p[7], name.c_str(), b.visible_fraction < 1.0 - 1e-9 ? 1 : 0);
     text += line;

@@ -13,10 +13,14 @@ namespace flsim {
 
 const char* discardReasonName(DiscardReason r) {
   switch (r) {
-    case DiscardReason::kBelowSeabed: return "below_seabed";
-    case DiscardReason::kInsideMesh: return "inside_mesh";
-    case DiscardReason::kNearSeabed: return "near_seabed";
-    case DiscardReason::kNearMesh: return "near_mesh";
+    case DiscardReason::kBelowSeabed:
+      return "below_seabed";
+    case DiscardReason::kInsideMesh:
+      return "inside_mesh";
+    case DiscardReason::kNearSeabed:
+      return "near_seabed";
+    case DiscardReason::kNearMesh:
+      return "near_mesh";
   }
   return "?";
 }
@@ -40,7 +44,9 @@ Split splitOfHash(uint64_t hash, const SplitSpec& splits) {
   return splits.share[1] > 0.0 ? Split::kVal : Split::kTrain;
 }
 
-uint64_t renderSeed(uint64_t seed, uint64_t pose_id) { return hashKeys(seed, pose_id, 0x72656e646572ULL); }
+uint64_t renderSeed(uint64_t seed, uint64_t pose_id) {
+  return hashKeys(seed, pose_id, 0x72656e646572ULL);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Collision checks
@@ -141,7 +147,9 @@ constexpr uint64_t kJitterKey = 0x6a6974746572ULL;
 constexpr uint64_t kSplitKey = 0x73706c6974ULL;
 constexpr uint64_t kNoneKey = 0x6e6f6e65ULL;
 
-double symmetric(uint64_t h, double half_width) { return half_width * (2.0 * double(uniformFromHash(h)) - 1.0); }
+double symmetric(uint64_t h, double half_width) {
+  return half_width * (2.0 * double(uniformFromHash(h)) - 1.0);
+}
 
 // True when no asset of the scene can fall inside the fan of a sonar at X_MS (conservative:
 // each asset is a vertical cylinder around its footprint with a margin).
@@ -189,7 +197,9 @@ PosePlan planPoses(const Scene& scene, const RayScene& rays, const SonarConfig& 
         ++plan.grid_points;
         // All altitudes and views of a grid point share its split: they are near-duplicates
         // and must not straddle train and val.
-        const Split split = splitOfHash(hashKeys(cfg.seed, kSplitKey, asset_key, hashKeys(uint64_t(int64_t(gi)), uint64_t(int64_t(gj)))), cfg.splits);
+        const Split split = splitOfHash(
+            hashKeys(cfg.seed, kSplitKey, asset_key, hashKeys(uint64_t(int64_t(gi)), uint64_t(int64_t(gj)))),
+            cfg.splits);
         for (size_t ai = 0; ai < g.altitudes_m.size(); ++ai)
           for (size_t vi = 0; vi < g.view_offsets_rad.size(); ++vi) {
             DatasetPose p;
@@ -228,9 +238,9 @@ PosePlan planPoses(const Scene& scene, const RayScene& rays, const SonarConfig& 
   // depends on nothing but the config.
   long wanted = 0;
   for (int s = 0; s < kNumSplits; ++s) {
-    plan.none_requested[size_t(s)] =
-        cfg.none.per_split ? (*cfg.none.per_split)[size_t(s)]
-                           : long(std::llround(cfg.none.ratio * double(plan.object_poses[size_t(s)])));
+    plan.none_requested[size_t(s)] = cfg.none.per_split
+                                         ? (*cfg.none.per_split)[size_t(s)]
+                                         : long(std::llround(cfg.none.ratio * double(plan.object_poses[size_t(s)])));
     if (cfg.splits.share[size_t(s)] <= 0.0) plan.none_requested[size_t(s)] = 0;
     wanted += plan.none_requested[size_t(s)];
   }
@@ -255,8 +265,9 @@ PosePlan planPoses(const Scene& scene, const RayScene& rays, const SonarConfig& 
       p.id = fnv1a64(p.name);
       p.kind = PoseKind::kNone;
       p.grid_index = int(k);
-      p.altitude_index = int(std::min<double>(double(g.altitudes_m.size() - 1),
-                                              std::floor(double(uniformFromHash(hashKeys(h, 1))) * double(g.altitudes_m.size()))));
+      p.altitude_index =
+          int(std::min<double>(double(g.altitudes_m.size() - 1),
+                               std::floor(double(uniformFromHash(hashKeys(h, 1))) * double(g.altitudes_m.size()))));
       p.altitude_m = g.altitudes_m[size_t(p.altitude_index)];
       p.split = split;
       Pose3& v = p.vehicle;

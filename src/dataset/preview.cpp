@@ -8,9 +8,9 @@
 namespace flsim {
 namespace {
 
-const cv::Scalar kWritten(60, 230, 60);   // green (BGR)
-const cv::Scalar kOther(0, 165, 255);     // orange
-const cv::Scalar kClipped(60, 60, 235);   // red
+const cv::Scalar kWritten(60, 230, 60);  // green (BGR)
+const cv::Scalar kOther(0, 165, 255);    // orange
+const cv::Scalar kClipped(60, 60, 235);  // red
 const cv::Scalar kText(240, 240, 240);
 
 std::vector<cv::Point> cornersOf(const nlohmann::json& corners, int scale, int top) {

@@ -10,7 +10,9 @@
 namespace flsim {
 namespace {
 
-DatasetConfig parse(const std::string& yaml) { return parseDatasetConfig(YAML::Load(yaml), "cfg.yaml:", "/base"); }
+DatasetConfig parse(const std::string& yaml) {
+  return parseDatasetConfig(YAML::Load(yaml), "cfg.yaml:", "/base");
+}
 
 std::string errorOf(const std::string& yaml) {
   try {
@@ -73,7 +75,8 @@ TEST(DatasetConfig, DefaultsFollowTheSonar) {
 }
 
 TEST(DatasetConfig, RejectsUnknownKeysNamingThem) {
-  EXPECT_NE(errorOf("scene: s.yaml\ngrid: {spacing: 2}\n").find("cfg.yaml: grid.spacing: unknown key"), std::string::npos)
+  EXPECT_NE(errorOf("scene: s.yaml\ngrid: {spacing: 2}\n").find("cfg.yaml: grid.spacing: unknown key"),
+            std::string::npos)
       << errorOf("scene: s.yaml\ngrid: {spacing: 2}\n");
   EXPECT_NE(errorOf("scene: s.yaml\nsplit: {train: 1}\n").find("split: unknown key"), std::string::npos);
   EXPECT_NE(errorOf("grid: {spacing_m: 2}\n").find("scene: required key is missing"), std::string::npos);

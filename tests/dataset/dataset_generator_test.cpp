@@ -146,7 +146,8 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
   long none = 0;
   for (const auto& line : meta) {
     const json m = json::parse(line);
-    for (const char* key : {"file", "split", "vehicle_pose", "sonar_pose", "sonar_config_hash", "region_class", "assets"})
+    for (const char* key :
+         {"file", "split", "vehicle_pose", "sonar_pose", "sonar_config_hash", "region_class", "assets"})
       ASSERT_TRUE(m.contains(key)) << key;
     EXPECT_EQ(m["sonar_pose"]["matrix"].size(), 4u);
     EXPECT_EQ(m["assets"].size(), 2u);
@@ -336,7 +337,9 @@ TEST_F(DatasetRun, BadInputFailsBeforeWritingAnything) {
 // ---------------------------------------------------------------------------------------------
 // The tool end to end.
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
 
 struct CliRun {
   int code{-1};
@@ -364,7 +367,8 @@ fs::path writeCliConfig(const fs::path& dir) {
   std::ofstream c(dir / "dataset.yaml");
   c << "scene: " << (fs::path(FLSIM_SOURCE_DIR) / "scenes" / "plant.yaml").string() << "\n"
     << "sonar: sonar.yaml\nassets: [manifold]\nseed: 3\n"
-    << "grid: {spacing_m: 1.25, min_distance_m: 4, max_distance_m: 12, altitudes_m: [3], view_offsets_deg: [0, -15, 15]}\n"
+    << "grid: {spacing_m: 1.25, min_distance_m: 4, max_distance_m: 12, altitudes_m: [3], view_offsets_deg: [0, -15, "
+       "15]}\n"
     << "labels: {min_visible_pixels: 5}\nnone: {ratio: 0.05}\n";
   return dir / "dataset.yaml";
 }
@@ -375,8 +379,8 @@ TEST(DatasetCli, BadConfigGivesOneErrorLineAndNoOutput) {
     std::ofstream c(dir / "bad.yaml");
     c << "scene: plant.yaml\ngrid: {spacing: 2}\n";
   }
-  const CliRun r = flsim("dataset --config " + quote((dir / "bad.yaml").string()) + " --out " + quote((dir / "out").string()),
-                      dir);
+  const CliRun r =
+      flsim("dataset --config " + quote((dir / "bad.yaml").string()) + " --out " + quote((dir / "out").string()), dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err.rfind("flsim: error: ", 0), 0u) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -436,14 +440,15 @@ TEST(DatasetCli, KilledRunResumesAndShardsMergeToTheSameBytes) {
 
   // Two shards through the tool, merged: the same bytes again.
   for (int i = 0; i < 2; ++i) {
-    const CliRun s = flsim("dataset --config " + quote(cfg.string()) + " --out " +
-                            quote((dir / ("s" + std::to_string(i))).string()) + " --shard " + std::to_string(i) + "/2",
-                        dir);
+    const CliRun s =
+        flsim("dataset --config " + quote(cfg.string()) + " --out " +
+                  quote((dir / ("s" + std::to_string(i))).string()) + " --shard " + std::to_string(i) + "/2",
+              dir);
     ASSERT_EQ(s.code, 0) << s.err;
   }
   const CliRun m = flsim("dataset merge --out " + quote(d.string()) + " " + quote((dir / "s1").string()) + " " +
-                          quote((dir / "s0").string()),
-                      dir);
+                             quote((dir / "s0").string()),
+                         dir);
   ASSERT_EQ(m.code, 0) << m.err;
   test::expectSameTree(dir / "reference", d);
   fs::remove_all(dir);

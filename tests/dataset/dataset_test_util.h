@@ -74,8 +74,8 @@ inline DatasetConfig tinyConfig() {
 /// A fresh directory under the test temp dir, named after the running test.
 inline fs::path testDir(const std::string& suffix = "") {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(::testing::TempDir()) /
-                     ("flsim_ds_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name() + suffix);
+  const fs::path d = fs::path(::testing::TempDir()) / ("flsim_ds_" + std::to_string(::getpid()) + "_" +
+                                                       info->test_suite_name() + "_" + info->name() + suffix);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -175,8 +175,8 @@ TEST(FrameLabels, AssetAtAKnownRelativeYawGivesTheKnownObbAngle) {
     EXPECT_EQ(rows[0][0], 0.0);
     const Vector2 c0(rows[0][1] * m.width, rows[0][2] * m.height), c1(rows[0][3] * m.width, rows[0][4] * m.height);
     const double written = moduloPi(std::atan2(c0.y() - c1.y(), c0.x() - c1.x()));
-    EXPECT_LT(std::abs(moduloPi(written - expected)), degToRad(0.5)) << yaw_deg << ": " << radToDeg(written) << " vs "
-                                                                     << radToDeg(expected);
+    EXPECT_LT(std::abs(moduloPi(written - expected)), degToRad(0.5))
+        << yaw_deg << ": " << radToDeg(written) << " vs " << radToDeg(expected);
     // The box side along the asset's x axis has the 4 m footprint's projected length.
     EXPECT_NEAR((c0 - c1).norm(), 4.0 * d.norm() / 0.02, 0.05 * (c0 - c1).norm());
     // The pixel box sees the same asset: its centre lies within the pose box grown by the
@@ -282,8 +282,8 @@ TEST(PngEncoder, DecodesToTheSamePixels) {
   for (int level : {0, 1, 6})
     for (bool rle : {true, false}) {
       const std::string png = encodeGrayPng(img.data, img.cols, img.rows, int(img.step), PngOptions{level, rle});
-      const cv::Mat back = cv::imdecode(cv::Mat(1, int(png.size()), CV_8UC1, const_cast<char*>(png.data())),
-                                        cv::IMREAD_UNCHANGED);
+      const cv::Mat back =
+          cv::imdecode(cv::Mat(1, int(png.size()), CV_8UC1, const_cast<char*>(png.data())), cv::IMREAD_UNCHANGED);
       ASSERT_EQ(back.type(), CV_8UC1);
       ASSERT_EQ(back.size(), img.size());
       EXPECT_EQ(cv::countNonZero(back != img), 0) << level << rle;

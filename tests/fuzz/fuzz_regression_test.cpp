@@ -34,9 +34,17 @@ int replay(const std::string& target, Harness&& harness) {
   return n;
 }
 
-TEST(FuzzRegression, SceneInputsFailCleanly) { EXPECT_GT(replay("scene", flsim::fuzz::sceneYaml), 3); }
-TEST(FuzzRegression, SonarInputsFailCleanly) { EXPECT_GT(replay("sonar", flsim::fuzz::sonarYaml), 3); }
-TEST(FuzzRegression, MissionInputsFailCleanly) { EXPECT_GT(replay("mission", flsim::fuzz::missionYaml), 3); }
-TEST(FuzzRegression, MeshInputsFailCleanly) { EXPECT_GT(replay("mesh", flsim::fuzz::mesh), 3); }
+TEST(FuzzRegression, SceneInputsFailCleanly) {
+  EXPECT_GT(replay("scene", flsim::fuzz::sceneYaml), 3);
+}
+TEST(FuzzRegression, SonarInputsFailCleanly) {
+  EXPECT_GT(replay("sonar", flsim::fuzz::sonarYaml), 3);
+}
+TEST(FuzzRegression, MissionInputsFailCleanly) {
+  EXPECT_GT(replay("mission", flsim::fuzz::missionYaml), 3);
+}
+TEST(FuzzRegression, MeshInputsFailCleanly) {
+  EXPECT_GT(replay("mesh", flsim::fuzz::mesh), 3);
+}
 
 }  // namespace

@@ -10,8 +10,8 @@
 
 #include "flsim/scene/ray_scene.h"
 #include "flsim/scene/scene.h"
-#include "flsim/util/image_io.h"
 #include "flsim/util/error.h"
+#include "flsim/util/image_io.h"
 
 namespace fs = std::filesystem;
 
@@ -283,8 +283,9 @@ TEST(LoadScene, HeightmapRaisesTheSeabed) {
   cv::Mat hm(3, 4, CV_16UC1, cv::Scalar(0));
   hm.at<uint16_t>(1, 2) = 65535;  // one white pixel: height_m above the plane
   writePng(dir / "hm.png", hm);
-  std::ofstream(dir / "s.yaml") << "seabed:\n  depth_m: 20\n  heightmap: {file: hm.png, resolution_m: 0.5, height_m: 3, "
-                                   "origin_m: [10, -4]}\n";
+  std::ofstream(dir / "s.yaml")
+      << "seabed:\n  depth_m: 20\n  heightmap: {file: hm.png, resolution_m: 0.5, height_m: 3, "
+         "origin_m: [10, -4]}\n";
   const Scene s = loadScene((dir / "s.yaml").string());
   ASSERT_EQ(s.seabed_relief.vertices.size(), 12u);
   EXPECT_EQ(s.seabed_relief.triangles.size(), 2u * 2u * 3u);

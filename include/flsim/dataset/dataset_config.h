@@ -35,12 +35,12 @@ ObbSource parseObbSource(const std::string& text, const std::string& where);
 /// in [min_distance_m, max_distance_m]; every grid point is rendered at every altitude and with
 /// every view offset (the sonar facing the asset origin, turned by the offset).
 struct GridSpec {
-  double spacing_m{2.0};                    // [m] > 0
-  double min_distance_m{4.0};               // [m] >= 0
-  std::optional<double> max_distance_m;     // [m]; unset = 0.9 * sonar max range
+  double spacing_m{2.0};                      // [m] > 0
+  double min_distance_m{4.0};                 // [m] >= 0
+  std::optional<double> max_distance_m;       // [m]; unset = 0.9 * sonar max range
   std::vector<double> altitudes_m{2.5, 4.0};  // [m] vehicle height above the local seabed, > 0
   std::vector<double> view_offsets_rad{0.0, degToRad(-15.0), degToRad(15.0)};  // [rad] |.| < pi
-  double vehicle_radius_m{1.0};             // [m] collision sphere around the vehicle origin, >= 0
+  double vehicle_radius_m{1.0};  // [m] collision sphere around the vehicle origin, >= 0
 
   /// The annulus' outer radius [m] for a sonar of `max_range_m`.
   double maxDistance(double max_range_m) const { return max_distance_m ? *max_distance_m : 0.9 * max_range_m; }
@@ -58,7 +58,7 @@ struct JitterSpec {
 /// How many `none` images (poses that see no asset) to add per split: `ratio` times the number
 /// of planned object poses of that split, or exact counts.
 struct NoneSpec {
-  double ratio{0.1};                          // [-] >= 0
+  double ratio{0.1};                                      // [-] >= 0
   std::optional<std::array<long, kNumSplits>> per_split;  // train, val, test; overrides ratio
 };
 
@@ -69,9 +69,9 @@ struct SplitSpec {
 
 struct LabelSpec {
   ObbSource obb_source{ObbSource::kPose};
-  long min_visible_pixels{30};        // [px] echo pixels for an asset to count as visible, >= 1
-  double min_visible_fraction{0.3};   // [-] share of the box area left after clipping, in (0, 1]
-  bool keep_empty_views{false};       // keep object poses that see no asset (as `none` images)
+  long min_visible_pixels{30};       // [px] echo pixels for an asset to count as visible, >= 1
+  double min_visible_fraction{0.3};  // [-] share of the box area left after clipping, in (0, 1]
+  bool keep_empty_views{false};      // keep object poses that see no asset (as `none` images)
 };
 
 struct OutputSpec {
@@ -82,9 +82,9 @@ struct OutputSpec {
 
 /// The whole dataset configuration.
 struct DatasetConfig {
-  std::string source;      // the YAML file it came from (for messages), may be empty
-  std::string scene_path;  // scene YAML (resolved against the config file's folder)
-  std::string sonar_path;  // sonar YAML; empty = Gemini 720i defaults
+  std::string source;               // the YAML file it came from (for messages), may be empty
+  std::string scene_path;           // scene YAML (resolved against the config file's folder)
+  std::string sonar_path;           // sonar YAML; empty = Gemini 720i defaults
   std::vector<std::string> assets;  // asset names to lay grids around; empty = all
   uint64_t seed{1};
   GridSpec grid;

@@ -35,16 +35,16 @@ ShardSpec parseShard(const std::string& text, const std::string& flag = "--shard
 struct RunOptions {
   bool resume{false};  // continue the dataset in the output directory
   ShardSpec shard;
-  long stop_after{-1};  // test and benchmark hook: render at most this many images, then return
-                        // without assembling (as if the run had been killed); < 0 = all
-  std::function<void(long pending)> on_start;               // images this run will render
+  long stop_after{-1};                         // test and benchmark hook: render at most this many images, then return
+                                               // without assembling (as if the run had been killed); < 0 = all
+  std::function<void(long pending)> on_start;  // images this run will render
   std::function<void(long done, long total)> on_progress;  // called from worker threads
 };
 
 struct RunSummary {
-  long planned{0};    // images of this shard in the plan
-  long skipped{0};    // already finished (resume)
-  long rendered{0};   // rendered by this run
+  long planned{0};   // images of this shard in the plan
+  long skipped{0};   // already finished (resume)
+  long rendered{0};  // rendered by this run
   bool complete{false};
   nlohmann::json manifest;  // as written (empty when the run stopped early)
 };

@@ -44,11 +44,11 @@ PixelBoxes pixelBoxes(const SonarFrame& frame, size_t assets, long min_pixels);
 
 /// An OBB after clipping.
 struct ClippedBox {
-  bool kept{false};               // enough of the box is left
-  double visible_fraction{0.0};   // [-] clipped area / box area
+  bool kept{false};                     // enough of the box is left
+  double visible_fraction{0.0};         // [-] clipped area / box area
   std::array<Vector2, 4> corners_px{};  // [px] label rectangle, cyclic (meaningful when kept)
   std::array<Vector2, 4> corners{};     // [-] the same, normalised to [0, 1]
-  Polygon2 polygon;               // [px] the clipped polygon
+  Polygon2 polygon;                     // [px] the clipped polygon
 };
 
 /// Clips `box` to `region` (a convex polygon) by the rule above. Boxes wholly inside keep their
@@ -62,16 +62,16 @@ const char* labelStatusName(LabelStatus s);
 
 /// One asset in one image.
 struct AssetLabel {
-  int asset{0};          // scene index
-  int class_id{0};       // detector class id
-  long pixels{0};        // echo pixels in the fan instance map
-  bool visible{false};   // pixels >= min_visible_pixels
-  Obb obb_pose;          // from pose (always computed)
-  std::optional<Obb> obb_pixels;   // from pixels (visible assets only)
-  ClippedBox pose_box;             // obb_pose clipped
+  int asset{0};                         // scene index
+  int class_id{0};                      // detector class id
+  long pixels{0};                       // echo pixels in the fan instance map
+  bool visible{false};                  // pixels >= min_visible_pixels
+  Obb obb_pose;                         // from pose (always computed)
+  std::optional<Obb> obb_pixels;        // from pixels (visible assets only)
+  ClippedBox pose_box;                  // obb_pose clipped
   std::optional<ClippedBox> pixel_box;  // obb_pixels clipped
   LabelStatus status{LabelStatus::kTooFewPixels};
-  std::optional<double> iou;       // IoU of the clipped pose and pixel boxes (visible assets)
+  std::optional<double> iou;  // IoU of the clipped pose and pixel boxes (visible assets)
 
   /// The clipped box of the configured source.
   const ClippedBox* written(ObbSource source) const {

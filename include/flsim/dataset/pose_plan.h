@@ -47,11 +47,11 @@ enum class PoseKind { kObject, kNone };
 
 /// One planned image.
 struct DatasetPose {
-  std::string name;       // file stem: <asset>_g<grid>_a<altitude>_v<view> or none_c<candidate>
-  uint64_t id{0};         // fnv1a64(name): keys the render seed, jitter, shard and preview choice
+  std::string name;  // file stem: <asset>_g<grid>_a<altitude>_v<view> or none_c<candidate>
+  uint64_t id{0};    // fnv1a64(name): keys the render seed, jitter, shard and preview choice
   PoseKind kind{PoseKind::kObject};
-  int asset{-1};          // scene index of the asset the grid is laid around (-1: none pose)
-  int grid_index{-1};     // index among the asset's kept grid points (none: candidate index)
+  int asset{-1};             // scene index of the asset the grid is laid around (-1: none pose)
+  int grid_index{-1};        // index among the asset's kept grid points (none: candidate index)
   int grid_i{0}, grid_j{0};  // grid offsets in spacings along the asset's x and y axes
   int altitude_index{0};
   int view_index{0};
@@ -64,14 +64,14 @@ struct DatasetPose {
 /// none poses) and what planning discarded.
 struct PosePlan {
   std::vector<DatasetPose> poses;
-  long grid_points{0};  // kept grid points over all selected assets
+  long grid_points{0};                                      // kept grid points over all selected assets
   std::array<long, kNumDiscardReasons> discarded_object{};  // object poses discarded per reason
   std::array<long, kNumDiscardReasons> discarded_none{};    // none candidates discarded per reason
-  std::array<long, kNumSplits> object_poses{};   // planned object poses per split
-  std::array<long, kNumSplits> none_requested{};  // none poses wanted per split
-  std::array<long, kNumSplits> none_planned{};    // none poses found per split
-  long none_candidates{0};        // candidates drawn
-  long none_rejected_visible{0};  // candidates whose fan could contain an asset
+  std::array<long, kNumSplits> object_poses{};              // planned object poses per split
+  std::array<long, kNumSplits> none_requested{};            // none poses wanted per split
+  std::array<long, kNumSplits> none_planned{};              // none poses found per split
+  long none_candidates{0};                                  // candidates drawn
+  long none_rejected_visible{0};                            // candidates whose fan could contain an asset
 };
 
 /// 64-bit FNV-1a hash of a string (stable across platforms and runs).
