@@ -177,8 +177,18 @@ TEST(FrameLabels, AssetAtAKnownRelativeYawGivesTheKnownObbAngle) {
     const double written = moduloPi(std::atan2(c0.y() - c1.y(), c0.x() - c1.x()));
     EXPECT_LT(std::abs(moduloPi(written - expected)), degToRad(0.5))
         << yaw_deg << ": " << radToDeg(written) << " vs " << radToDeg(expected);
-    // The box side along the asset's x axis has the 4 m footprint's projected length.
-    EXPECT_NEAR((c0 - c1).norm(), 4.0 * d.norm() / 0.02, 0.05 * (c0 - c1).norm());
+    // The box side along the asset's x axis is the smallest that encloses the four projected
+    // footprint corners (projectObb's size rule), and at least the projected x extent.
+    const Vector2 e1 = (c0 - c1).normalized();
+    const Vector2 centre = projectPoint(m, p);
+    const Vector2 fp = scene.assets[0].footprint_m;
+    double half = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const Vector3 corner((k & 1 ? 0.5 : -0.5) * fp.x(), (k & 2 ? 0.5 : -0.5) * fp.y(), 0.0);
+      half = std::max(half, std::abs((projectPoint(m, X_SA * corner) - centre).dot(e1)));
+    }
+    EXPECT_NEAR((c0 - c1).norm(), 2.0 * half, 0.02 * (c0 - c1).norm()) << yaw_deg;
+    EXPECT_GE((c0 - c1).norm(), 0.98 * fp.x() * d.norm() / 0.02) << yaw_deg;
     // The pixel box sees the same asset: its centre lies within the pose box grown by the
     // elevation offset (the echo comes from the box top, nearer than its base).
     const AssetLabel& l = labels.assets[0];
