@@ -37,6 +37,8 @@ void PrecParams::validate(const std::string& where) const {
 void ResampleParams::validate(const std::string& where) const {
   require(std::isfinite(ess_threshold) && ess_threshold > 0.0 && ess_threshold <= 1.0,
           where + ".ess_threshold: must be in (0, 1], got " + formatNumber(ess_threshold));
+  finiteNonNegative(roughen_xy_m, where, "roughen_xy_m");
+  finiteNonNegative(roughen_yaw_rad, where, "roughen_yaw_rad");
 }
 
 void RecoveryParams::validate(const std::string& where) const {

@@ -161,6 +161,24 @@ ResampleResult resample(const PfParams& params, const std::vector<double>& w, do
     sc.y[m] = p.y[idx[m]];
     sc.yaw[m] = p.yaw[idx[m]];
   }
+  const double rxy = params.resample.roughen_xy_m, ryaw = params.resample.roughen_yaw_rad;
+  if (rxy > 0.0 || ryaw > 0.0) {
+    const uint32_t key = rng.batchKey();
+    double* __restrict x = sc.x.data();
+    double* __restrict y = sc.y.data();
+    double* __restrict yaw = sc.yaw.data();
+    constexpr double kTwoPi = 6.283185307179586477, kInvTwoPi = 0.15915494309189533577;
+    for (size_t m = 0; m < out_n; ++m) {
+      float n0, n1, n2, n3;
+      normalPairFromBits(batchBits(key, uint32_t(m), 0), batchBits(key, uint32_t(m), 1), n0, n1);
+      normalPairFromBits(batchBits(key, uint32_t(m), 2), batchBits(key, uint32_t(m), 3), n2, n3);
+      (void)n3;
+      x[m] += rxy * double(n0);
+      y[m] += rxy * double(n1);
+      const double a = yaw[m] + ryaw * double(n2);
+      yaw[m] = a - kTwoPi * std::floor((a + 3.14159265358979323846) * kInvTwoPi);
+    }
+  }
   ResampleResult result;
   if (params.recovery.enabled && inject_probability > 0.0) {
     // Random poses, uniform in the recovery disc with uniform yaw, keyed per output particle.

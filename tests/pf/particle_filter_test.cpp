@@ -74,7 +74,9 @@ TEST(ParticleFilter, SameSeedSameBits) {
 }
 
 TEST(ParticleFilter, ResamplesOnlyWhenEssDrops) {
-  const PfModel model = testing::oneAssetModel();
+  PfParams params;
+  params.sad.eta = 0.003;  // a sharp likelihood, independent of the tuned default
+  const PfModel model = testing::oneAssetModel(params);
   PfState state(2);
   initTracking(state.particles, 1000, circlePose(0), 3.0, kPi / 20, state.rng);
   // No observation: weights stay uniform, ESS = N, no resampling.
@@ -98,6 +100,7 @@ TEST(ParticleFilter, RecoveryInjectsWhenTheLikelihoodCollapses) {
   params.recovery.centre_m = Vector2(0, 0);
   params.recovery.radius_m = 30.0;
   params.resample.ess_threshold = 1.0;
+  params.sad.eta = 0.003;
   const SonarConfig sonar;
   const PfModel model({testing::mapAsset("m", testing::assetPose(0, 0, 20), 6, 4, 0)}, ProjectionModel(sonar),
                       sonar.mountPose(), params);

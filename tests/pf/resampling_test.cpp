@@ -86,10 +86,14 @@ TEST(Systematic, CopiesAreFloorOrCeilAndUnbiased) {
 
 TEST(Resample, CopiesPosesAndResetsWeights) {
   ParticleSet p = numbered(4);
-  const std::vector<double> w = {0.0, 0.75, 0.0, 0.25};
+  std::vector<double> w(4, 0.0);
+  w[1] = 0.75;
+  w[3] = 0.25;
+  PfParams params;
+  params.resample.roughen_xy_m = params.resample.roughen_yaw_rad = 0.0;  // exact copies
   PfRng rng(1);
   ResampleScratch scratch;
-  const ResampleResult r = resample(PfParams{}, w, 0.0, p, rng, scratch);
+  const ResampleResult r = resample(params, w, 0.0, p, rng, scratch);
   EXPECT_EQ(r.particles, 4u);
   EXPECT_EQ(r.injected, 0u);
   int ones = 0, threes = 0;
@@ -101,6 +105,36 @@ TEST(Resample, CopiesPosesAndResetsWeights) {
   }
   EXPECT_EQ(ones, 3);
   EXPECT_EQ(threes, 1);
+}
+
+TEST(Resample, RougheningJittersCopiesWithTheConfiguredStd) {
+  // One parent with all the weight: every output is a jittered copy of it.
+  const size_t n = 50000;
+  ParticleSet p;
+  p.resize(n);
+  for (size_t i = 0; i < n; ++i) p.setPose(i, {double(i), 0.0, 0.0});
+  std::vector<double> w(n, 0.0);
+  w[7] = 1.0;
+  p.setPose(7, {3.0, -2.0, kPi - 0.01});  // near the yaw seam: jitter must wrap
+  PfParams params;
+  params.resample.roughen_xy_m = 0.2;
+  params.resample.roughen_yaw_rad = 0.03;
+  PfRng rng(8);
+  ResampleScratch scratch;
+  resample(params, w, 0.0, p, rng, scratch);
+  double sx = 0, sy = 0, sxx = 0, syy = 0, syaw = 0, syaw2 = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - 3.0, dy = p.y[i] + 2.0, da = wrapAngle(p.yaw[i] - (kPi - 0.01));
+    ASSERT_GE(p.yaw[i], -kPi);
+    ASSERT_LT(p.yaw[i], kPi);
+    sx += dx, sy += dy, sxx += dx * dx, syy += dy * dy, syaw += da, syaw2 += da * da;
+  }
+  EXPECT_NEAR(sx / n, 0.0, 0.005);
+  EXPECT_NEAR(sy / n, 0.0, 0.005);
+  EXPECT_NEAR(std::sqrt(sxx / n), 0.2, 0.004);
+  EXPECT_NEAR(std::sqrt(syy / n), 0.2, 0.004);
+  EXPECT_NEAR(syaw / n, 0.0, 0.001);
+  EXPECT_NEAR(std::sqrt(syaw2 / n), 0.03, 0.0006);
 }
 
 TEST(Resample, RecoveryInjectsUniformPosesInTheDisc) {

@@ -16,12 +16,14 @@ namespace flsim {
 /// and composed: X_i <- X_i * (dx', dy', dyaw'). The noise is per update (per sonar frame); the
 /// floors keep the cloud diverse when the vehicle hovers and cover unmodelled drift.
 struct MotionNoise {
-  double alpha1{0.05 * 0.05};                  // [rad^2/rad^2] rotation variance per squared rotation
-  double alpha2{0.02 * 0.02};                  // [rad^2/m^2] rotation variance per squared translation
-  double alpha3{0.05 * 0.05};                  // [m^2/m^2] translation variance per squared translation
-  double alpha4{0.05 * 0.05};                  // [m^2/rad^2] translation variance per squared rotation
-  double min_translation_std_m{0.02};          // [m] per-update floor of s_t
-  double min_rotation_std_rad{degToRad(0.3)};  // [rad] per-update floor of s_r
+  double alpha1{0.05 * 0.05};  // [rad^2/rad^2] rotation variance per squared rotation
+  double alpha2{0.02 * 0.02};  // [rad^2/m^2] rotation variance per squared translation
+  double alpha3{0.05 * 0.05};  // [m^2/m^2] translation variance per squared translation
+  double alpha4{0.05 * 0.05};  // [m^2/rad^2] translation variance per squared rotation
+  // Floors: a mid-grade INS/DVL drifts by millimetres per 0.2 s frame; the floors cover that
+  // and unmodelled errors. Exploration is the roughening's job (ResampleParams).
+  double min_translation_std_m{0.01};          // [m] per-update floor of s_t
+  double min_rotation_std_rad{degToRad(0.1)};  // [rad] per-update floor of s_r
 
   void validate(const std::string& where) const;
 };
@@ -31,10 +33,13 @@ struct MotionNoise {
 /// gets dist = eta d_edge^2 + 1, d_edge the pixel distance from the detection centre to the fan
 /// boundary: the best an out-of-view prediction could do, with the worst angle term.
 struct SadParams {
-  // [1/px^2] Balances pixel and angle errors of a realistic detector: E|sin e_delta| /
-  // E|e_c|^2 = (4 deg * sqrt(2/pi)) / (2 * (3 px)^2) = 0.0031 for sigma_c = 3 px per axis
-  // and sigma_delta = 4 deg (the simulated detector's defaults).
-  double eta{0.003};
+  // [1/px^2] Balances pixel and angle errors: eta = E|sin e_delta| / E|e_c|^2. For a trained
+  // YOLO-OBB on sonar, angle errors of ~4 deg (E|sin| = 0.056) and centre errors of ~5 px per
+  // axis (the ~3 px of localisation noise plus the offset between the projected asset origin
+  // and the centre of its echoes) give 0.056 / (2 * 5.3^2) = 0.001. The angle term is the only
+  // one that tells apart poses rotated about the asset (docs/pf.md), which favours this end of
+  // the range; 3 px alone would give 0.003.
+  double eta{0.001};
 
   void validate(const std::string& where) const;
 };
@@ -42,14 +47,24 @@ struct SadParams {
 /// PRec observation (Algorithm 2): particles whose sonar lies in the recognised region
 /// (within max range of the asset, DESIGN.md) get logw += log(alpha).
 struct PrecParams {
-  double alpha{2.0};  // [-] > 1
+  // [-] > 1. Per frame, a recognised region multiplies its particles' weights by alpha: 5 lets
+  // PRec overturn the SAD evidence for a mirrored or rotated pose within a few frames while a
+  // 5 % confusion rate cannot (docs/pf.md).
+  double alpha{5.0};
 
   void validate(const std::string& where) const;
 };
 
-/// Resampling: systematic (low-variance) when ESS < ess_threshold * N.
+/// Resampling: systematic (low-variance) when ESS < ess_threshold * N, then roughening
+/// (Gordon, Salmond & Smith 1993): every resampled particle is jittered by independent
+/// zero-mean Gaussians, so copies of one parent spread out and the cloud can explore. It only
+/// acts when observations made the weights uneven, i.e. when they can pick among the spread;
+/// during dead reckoning (no detections, no resampling) the cloud grows with the motion noise
+/// alone.
 struct ResampleParams {
-  double ess_threshold{0.5};  // [-] in (0, 1]; 1 = resample after every observation
+  double ess_threshold{0.5};              // [-] in (0, 1]; 1 = resample after every observation
+  double roughen_xy_m{0.1};               // [m] std of the position jitter per axis, >= 0
+  double roughen_yaw_rad{degToRad(1.5)};  // [rad] std of the yaw jitter, >= 0
 
   void validate(const std::string& where) const;
 };

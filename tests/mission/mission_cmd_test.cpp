@@ -1,0 +1,112 @@
+// `flsim mission` end to end: a short mission writes every file (and frames), bad input gives
+// one clear error line, a non-zero exit and no output directory.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class MissionCmd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("flsim_missioncmd_" + std::to_string(::getpid()) + "_" +
+                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A short mission (a 14 m pass beside the wellhead) and a reduced sonar.
+    std::ofstream(dir_ / "short.yaml") << "scene: " << FLSIM_SOURCE_DIR << "/scenes/plant.yaml\n"
+                                       << "start: {x: 10, y: 2, yaw_deg: 90}\n"
+                                       << "legs:\n  - goto: {x: 10, y: 16}\n";
+    std::ofstream(dir_ / "sonar.yaml") << "num_beams: 96\nelevation_rays: 12\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  int run(const std::string& args) {
+    const std::string cmd = "cd '" + std::string(FLSIM_SOURCE_DIR) + "' && '" + FLSIM_BINARY + "' mission " + args +
+                            " >'" + (dir_ / "out.txt").string() + "' 2>'" + (dir_ / "err.txt").string() + "'";
+    const int status = std::system(cmd.c_str());
+    out_ = readFile(dir_ / "out.txt");
+    err_ = readFile(dir_ / "err.txt");
+    fs::remove(dir_ / "out.txt");
+    fs::remove(dir_ / "err.txt");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string base() const {
+    return "--mission '" + (dir_ / "short.yaml").string() + "' --sonar '" + (dir_ / "sonar.yaml").string() + "'";
+  }
+  // One error line naming `what`, exit 2, no output directory.
+  void expectCleanError(const std::string& args, const std::string& what) {
+    const fs::path out = dir_ / "run";
+    EXPECT_EQ(run(args + " --out '" + out.string() + "'"), 2) << args;
+    EXPECT_EQ(err_.rfind("flsim: error: ", 0), 0u) << err_;
+    EXPECT_NE(err_.find(what), std::string::npos) << "expected '" << what << "' in: " << err_;
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+
+  fs::path dir_;
+  std::string out_, err_;
+};
+
+TEST_F(MissionCmd, WritesEveryFileAndFrames) {
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run(base() + " --out '" + out.string() + "' --mode tracking --obs sad --particles 300 --seed 3 --frames"),
+            0)
+      << err_;
+  for (const char* f : {"gt.tum", "est.tum", "dr.tum", "steps.csv", "metrics.json", "map.png", "errors.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const nlohmann::json m = nlohmann::json::parse(readFile(out / "metrics.json"));
+  EXPECT_EQ(m["mode"], "tracking");
+  EXPECT_EQ(m["observations"], "sad");
+  EXPECT_EQ(m["particles"], 300);
+  EXPECT_EQ(m["seed"], 3);
+  size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(out / "frames")) frames += e.path().extension() == ".png";
+  EXPECT_EQ(frames, m["frames"].get<size_t>());
+  EXPECT_NE(out_.find("flsim mission: short, tracking, sad, N = 300, seed 3"), std::string::npos) << out_;
+  // Same inputs, same records.
+  const fs::path again = dir_ / "again";
+  ASSERT_EQ(run(base() + " --out '" + again.string() + "' --mode tracking --obs sad --particles 300 --seed 3"), 0);
+  EXPECT_EQ(readFile(out / "steps.csv"), readFile(again / "steps.csv"));
+  EXPECT_EQ(readFile(out / "est.tum"), readFile(again / "est.tum"));
+}
+
+TEST_F(MissionCmd, BadInputFailsCleanly) {
+  expectCleanError("--mission '" + (dir_ / "missing.yaml").string() + "'", "missing.yaml");
+  std::ofstream(dir_ / "typo.yaml") << "scene: plant.yaml\nstart: {x: 0, y: 0, yaw_deg: 0}\nlegs: [return]\nlegz: []\n";
+  expectCleanError("--mission '" + (dir_ / "typo.yaml").string() + "'", "legz");
+  expectCleanError(base() + " --mode lost", "--mode");
+  expectCleanError(base() + " --obs prec", "--obs");
+  expectCleanError(base() + " --particles 0", "--particles");
+  std::ofstream(dir_ / "run.yaml") << "pf: {sad: {eta: -1}}\n";
+  expectCleanError(base() + " --config '" + (dir_ / "run.yaml").string() + "'", "pf.sad.eta");
+  std::ofstream(dir_ / "bad_sonar.yaml") << "num_beams: 0\n";
+  expectCleanError(
+      "--mission '" + (dir_ / "short.yaml").string() + "' --sonar '" + (dir_ / "bad_sonar.yaml").string() + "'",
+      "num_beams");
+}
+
+TEST_F(MissionCmd, UnwritableOutputFailsBeforeRunning) {
+  std::ofstream(dir_ / "file") << "x";
+  const fs::path out = dir_ / "file" / "run";
+  EXPECT_EQ(run(base() + " --out '" + out.string() + "'"), 2);
+  EXPECT_EQ(err_.rfind("flsim: error: ", 0), 0u) << err_;
+  EXPECT_NE(err_.find("file"), std::string::npos) << err_;
+}
+
+}  // namespace
