@@ -156,7 +156,7 @@ Plot missionMapPlot(const MissionSetup& setup, const MissionResult& r) {
   plot.height_px = 900;
   // Particle clouds first (under the lines), one colour each, labelled by distance travelled.
   static const Rgb kCloud[] = {{230, 159, 0},   {86, 180, 233},  {0, 158, 115},
-                               {204, 121, 167}, {120, 120, 120}, {240, 200, 40}};
+                               {204, 121, 167}, {120, 120, 120}, {120, 70, 20}};
   std::vector<ScatterSeries> clouds;
   for (size_t i = 0; i < r.snapshots.size(); ++i) {
     const ParticleSnapshot& s = r.snapshots[i];

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "flsim/labels/obb_from_pixels.h"
 #include "flsim/nav/dead_reckoning.h"
 #include "flsim/nav/ins_model.h"
 #include "flsim/perception/simulated_perception.h"
@@ -137,6 +138,7 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
   empty.resize(int(renderer.bearings().size()), sonar.numRangeBins(), sonar.image_width_px, sonar.image_height_px);
   std::fill(empty.fan_instance.begin(), empty.fan_instance.end(), uint16_t(0));
   std::vector<Detection> detections;
+  std::vector<long> pixels;
   PfObservation obs;
   PoseEstimate estimate;
   result.steps.reserve(n_frames);
@@ -169,6 +171,8 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
     // Perceive.
     PerceptionInput in;
     in.frame = rendered ? &frame : &empty;
+    pixels = assetPixelCounts(*in.frame, scene.assets.size());
+    in.asset_pixels = &pixels;
     in.X_MS_true = X_MS;
     in.frame_index = f;
     in.time_s = gt.t_s;

@@ -60,6 +60,12 @@ const SonarFrame& frameOf(const PerceptionInput& in, const char* who) {
   return *in.frame;
 }
 
+// The frame's echo pixels per asset: the caller's counts when given, else one pass here.
+std::vector<long> pixelCounts(const PerceptionInput& in, const SonarFrame& frame, size_t assets) {
+  if (in.asset_pixels && in.asset_pixels->size() == assets) return *in.asset_pixels;
+  return assetPixelCounts(frame, assets);
+}
+
 // Stream keys: detector and recogniser streams never coincide, whatever the seeds.
 constexpr uint64_t kDetectorStream = 0x5ad0;
 constexpr uint64_t kPlaceStream = 0x9ec0;
@@ -104,7 +110,7 @@ SimulatedDetector::SimulatedDetector(const Scene& scene, const SonarConfig& sona
 void SimulatedDetector::detect(const PerceptionInput& in, std::vector<Detection>& out) const {
   const SonarFrame& frame = frameOf(in, "simulated detector");
   out.clear();
-  const std::vector<long> pixels = assetPixelCounts(frame, scene_.assets.size());
+  const std::vector<long> pixels = pixelCounts(in, frame, scene_.assets.size());
   const SimulatedDetectorParams& p = params_;
   const int classes = int(class_names_.size());
   const double w = projection_.width, h = projection_.height;
@@ -163,7 +169,7 @@ SimulatedPlaceRecognizer::SimulatedPlaceRecognizer(const Scene& scene, const Son
 
 PlaceRecognition SimulatedPlaceRecognizer::recognize(const PerceptionInput& in) const {
   const SonarFrame& frame = frameOf(in, "simulated place recognizer");
-  const std::vector<long> pixels = assetPixelCounts(frame, scene_.assets.size());
+  const std::vector<long> pixels = pixelCounts(in, frame, scene_.assets.size());
   const int truth = regionClassOfFrame(scene_, in.X_MS_true, pixels, params_.min_pixels, max_range_m_);
   Stream rng(hashKeys(params_.seed, kPlaceStream, in.frame_index));
   PlaceRecognition r;

@@ -46,7 +46,16 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
   if (force_resample || stats.ess < params.resample.ess_threshold * double(p.size())) {
     if (params.recovery.enabled && !std::isnan(state.log_w_slow))
       stats.inject_probability = std::max(0.0, 1.0 - std::exp(state.log_w_fast - state.log_w_slow));
-    const ResampleResult r = resample(params, state.w, stats.inject_probability, p, state.rng, state.resample_scratch);
+    state.orbit_centres.clear();
+    if (params.orbit.fraction > 0.0)
+      for (const ObbMeasurement& d : obs.detections)
+        for (int j : model.assetsOfClass(d.class_id)) {
+          const Vector3 t = model.assets()[size_t(j)].X_MA.translation();
+          state.orbit_centres.emplace_back(t.x(), t.y());
+        }
+    const ResampleResult r =
+        resample(params, state.w, stats.inject_probability, p, state.rng, state.resample_scratch, state.orbit_centres);
+    stats.orbited = r.orbited;
     stats.resampled = true;
     stats.injected = r.injected;
     if (stats.inject_probability > 0.0) {  // as AMCL: reset, so recovery does not snowball

@@ -50,6 +50,11 @@ void RecoveryParams::validate(const std::string& where) const {
   finitePositive(radius_m, where, "radius_m");
 }
 
+void OrbitParams::validate(const std::string& where) const {
+  require(std::isfinite(fraction) && fraction >= 0.0 && fraction < 1.0,
+          where + ".fraction: must be in [0, 1), got " + formatNumber(fraction));
+}
+
 void KldParams::validate(const std::string& where) const {
   finitePositive(bin_xy_m, where, "bin_xy_m");
   finitePositive(bin_yaw_rad, where, "bin_yaw_rad");
@@ -74,6 +79,7 @@ void PfParams::validate(const std::string& where) const {
   prec.validate(where + ".prec");
   resample.validate(where + ".resample");
   if (recovery.enabled) recovery.validate(where + ".recovery");
+  orbit.validate(where + ".orbit");
   if (kld.enabled) kld.validate(where + ".kld");
   estimate.validate(where + ".estimate");
 }

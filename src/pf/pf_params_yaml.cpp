@@ -65,6 +65,11 @@ PfParams parsePfParams(const YAML::Node& node, const std::string& where, bool* r
     s.finish();
     r.validate(m.where("recovery"));  // also when disabled: a typo'd value should not wait
   }
+  if (m.has("orbit")) {
+    YamlMap s(m.child("orbit"), m.where("orbit"));
+    p.orbit.fraction = s.number("fraction", p.orbit.fraction);
+    s.finish();
+  }
   if (m.has("kld")) {
     YamlMap s(m.child("kld"), m.where("kld"));
     KldParams& k = p.kld;

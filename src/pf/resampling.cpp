@@ -144,7 +144,7 @@ size_t kldIndices(const KldParams& kld, const std::vector<double>& w, const Part
 }  // namespace
 
 ResampleResult resample(const PfParams& params, const std::vector<double>& w, double inject_probability, ParticleSet& p,
-                        PfRng& rng, ResampleScratch& sc) {
+                        PfRng& rng, ResampleScratch& sc, const std::vector<Vector2>& orbit_centres) {
   require(!w.empty() && w.size() == p.size(), "pf: resample needs one normalised weight per particle");
   size_t out_n = w.size();
   if (params.kld.enabled) {
@@ -180,6 +180,22 @@ ResampleResult resample(const PfParams& params, const std::vector<double>& w, do
     }
   }
   ResampleResult result;
+  if (params.orbit.fraction > 0.0 && !orbit_centres.empty()) {
+    // Rotate a share of the particles about a detected asset (see OrbitParams).
+    const uint32_t key = rng.batchKey();
+    const size_t k = orbit_centres.size();
+    for (size_t m = 0; m < out_n; ++m) {
+      if (uniformFromBits(batchBits(key, uint32_t(m), 0)) >= params.orbit.fraction) continue;
+      const Vector2& c = orbit_centres[std::min(k - 1, size_t(uniformFromBits(batchBits(key, uint32_t(m), 1)) * k))];
+      const double phi =
+          6.283185307179586 * double(uniformFromBits(batchBits(key, uint32_t(m), 2))) - 3.14159265358979323846;
+      const double cp = std::cos(phi), sp = std::sin(phi), dx = sc.x[m] - c.x(), dy = sc.y[m] - c.y();
+      sc.x[m] = c.x() + cp * dx - sp * dy;
+      sc.y[m] = c.y() + sp * dx + cp * dy;
+      sc.yaw[m] = wrapAngle(sc.yaw[m] + phi);
+      ++result.orbited;
+    }
+  }
   if (params.recovery.enabled && inject_probability > 0.0) {
     // Random poses, uniform in the recovery disc with uniform yaw, keyed per output particle.
     const uint32_t key = rng.batchKey();

@@ -235,6 +235,27 @@ TEST(SimulatedPerception, RenderedFrameEndToEnd) {
             regionClassId(0, placeRegion(X_MS.translation(), scene.assets[0].pose())));
 }
 
+TEST(SimulatedPerception, PrecomputedPixelCountsAreUsed) {
+  const Scene scene = testScene();
+  const SonarConfig sonar;
+  SimulatedDetectorParams p;
+  p.miss_probability = 0.0;
+  p.false_positives_per_frame = 0.0;
+  const SimulatedDetector det(scene, sonar, p);
+  const SonarFrame f = frameShowing(0, 400);
+  PerceptionInput in = input(f, sonarSeeingAsset0(sonar), 0);
+  std::vector<Detection> out;
+  det.detect(in, out);
+  EXPECT_EQ(out.size(), 1u);
+  // The caller's counts replace the pass over the map (here: claiming asset 0 is invisible).
+  const std::vector<long> none(scene.assets.size(), 0);
+  in.asset_pixels = &none;
+  det.detect(in, out);
+  EXPECT_TRUE(out.empty());
+  const SimulatedPlaceRecognizer rec(scene, sonar, SimulatedPlaceParams{});
+  EXPECT_EQ(rec.recognize(in).true_class, kNoneClass);
+}
+
 TEST(PerceptionYaml, ReadsKeysAndRejectsBadOnes) {
   const SimulatedDetectorParams d = parseSimulatedDetectorParams(
       YAML::Load("{center_noise_px: 2.5, angle_noise_deg: 3, miss_probability: 0.2}"), "f.yaml: detector");

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include "flsim/sonar/projection.h"
+
 namespace flsim {
 namespace {
 
@@ -157,6 +159,43 @@ TEST(Resample, RecoveryInjectsUniformPosesInTheDisc) {
   }
   EXPECT_EQ(in_disc, r.injected);  // the numbered particles are all outside the disc
   EXPECT_NEAR(double(inner) / double(r.injected), 0.25, 0.03);
+}
+
+TEST(Resample, OrbitMovesKeepTheAssetWhereTheDetectionSawIt) {
+  // Every particle at one pose that sees an asset at (12, -3); 30 % are rotated about it.
+  const SonarConfig sonar;
+  const ProjectionModel pm(sonar);
+  Pose3 asset_pose;
+  asset_pose.x = 12, asset_pose.y = -3, asset_pose.z = -30, asset_pose.yaw = 0.4;
+  const Isometry3 X_MA = asset_pose.toIsometry();
+  const Pose2 seen{4.0, -1.0, 0.1};
+  const size_t n = 10000;
+  ParticleSet p;
+  p.resize(n);
+  for (size_t i = 0; i < n; ++i) p.setPose(i, seen);
+  const std::vector<double> w(n, 1.0 / n);
+  PfParams params;
+  params.orbit.fraction = 0.3;
+  params.resample.roughen_xy_m = params.resample.roughen_yaw_rad = 0.0;
+  PfRng rng(3);
+  ResampleScratch scratch;
+  const ResampleResult r = resample(params, w, 0.0, p, rng, scratch, {Vector2(12, -3)});
+  EXPECT_NEAR(double(r.orbited) / n, 0.3, 0.015);
+  const Obb before = projectObb(seen.toIsometry(-27) * sonar.mountPose(), X_MA, Vector2(4, 2), pm);
+  size_t moved = 0;
+  double mean_turn = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    if (p.x[i] == seen.x && p.y[i] == seen.y) continue;
+    ++moved;
+    const Obb after = projectObb(p.pose(i).toIsometry(-27) * sonar.mountPose(), X_MA, Vector2(4, 2), pm);
+    ASSERT_NEAR((after.center - before.center).norm(), 0.0, 1e-9);  // same box centre
+    ASSERT_NEAR(std::hypot(p.x[i] - 12, p.y[i] + 3), std::hypot(seen.x - 12, seen.y + 3), 1e-9);
+    mean_turn += std::abs(wrapAngle(p.yaw[i] - seen.yaw));
+  }
+  EXPECT_EQ(moved, r.orbited);
+  EXPECT_NEAR(mean_turn / double(moved), kPi / 2, 0.05);  // uniform turn angle: E|phi| = pi / 2
+  // No detections this frame: no moves.
+  EXPECT_EQ(resample(params, w, 0.0, p, rng, scratch).orbited, 0u);
 }
 
 TEST(Kld, BoundGrowsWithOccupiedBins) {

@@ -1,6 +1,7 @@
 #pragma once
 // What a perception module sees for one frame.
 #include <cstdint>
+#include <vector>
 
 #include "flsim/geometry/pose.h"
 #include "flsim/sonar/sonar_frame.h"
@@ -15,6 +16,9 @@ struct PerceptionInput {
   Isometry3 X_MS_true{Isometry3::Identity()};  // true sonar pose (simulation only)
   uint64_t frame_index{0};                     // frame counter of the run: keys the per-frame random streams
   double time_s{0.0};                          // [s] mission time of the frame
+  // Optional: assetPixelCounts(*frame, assets), when the caller has it already (one pass over
+  // the instance map instead of one per perception module). Null = count here.
+  const std::vector<long>* asset_pixels{nullptr};
 };
 
 }  // namespace flsim

@@ -24,7 +24,8 @@ struct PfState {
   ObservationScratch observation_scratch;
   ResampleScratch resample_scratch;
   EstimateScratch estimate_scratch;
-  std::vector<double> w;  // normalised linear weights of the last normalisation
+  std::vector<double> w;               // normalised linear weights of the last normalisation
+  std::vector<Vector2> orbit_centres;  // scratch: assets detected in this frame (orbit moves)
   // Augmented MCL: log of the slow and fast averages of the mean likelihood (NaN = unset).
   double log_w_slow{std::numeric_limits<double>::quiet_NaN()};
   double log_w_fast{std::numeric_limits<double>::quiet_NaN()};
@@ -50,6 +51,7 @@ struct PfUpdateStats {
   bool resampled{false};
   double inject_probability{0.0};  // recovery: max(0, 1 - w_fast / w_slow) at this update
   size_t injected{0};
+  size_t orbited{0};    // particles moved by orbit moves
   size_t particles{0};  // N after the update
 };
 

@@ -84,6 +84,21 @@ struct RecoveryParams {
   void validate(const std::string& where) const;
 };
 
+/// Orbit moves (beyond the paper; off by default). A detection of asset j pins the vehicle to a
+/// circle of poses around j: rotating a pose by any angle about j's origin leaves the asset's
+/// box centre in the image unchanged and turns only its angle (and the place region). SAD
+/// selects along that circle through its angle term alone, at most 1 log unit per frame, so a
+/// cloud that collapsed on the wrong part of the circle rarely finds the right one by diffusion.
+/// At each resampling after a frame with detections, this share of the particles is rotated
+/// about a detected asset (uniform among the frame's candidate assets) by an angle uniform in
+/// [-pi, pi); SAD's angle term and PRec then weigh the new poses. With SAD alone, such moves also
+/// feed the mirrored twin, which SAD cannot reject: use them with PRec.
+struct OrbitParams {
+  double fraction{0.0};  // [-] in [0, 1); 0 = off
+
+  void validate(const std::string& where) const;
+};
+
 /// KLD-adaptive particle count (Fox 2003, as nav2 AMCL): at resampling, particles are drawn
 /// until their number reaches the KLD bound for the number k of occupied (x, y, yaw) bins,
 /// between min_particles and max_particles. Off by default (fixed N as in the paper).
@@ -117,6 +132,7 @@ struct PfParams {
   PrecParams prec;
   ResampleParams resample;
   RecoveryParams recovery;
+  OrbitParams orbit;
   KldParams kld;
   EstimateParams estimate;
 

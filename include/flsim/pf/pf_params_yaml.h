@@ -14,6 +14,7 @@ namespace flsim {
 ///   prec: {alpha}
 ///   resample: {ess_threshold, roughen_xy_m, roughen_yaw_deg}
 ///   recovery: {enabled, alpha_slow, alpha_fast, centre_m: [x, y], radius_m}
+///   orbit: {fraction}
 ///   kld: {enabled, bin_xy_m, bin_yaw_deg, error, z, min_particles, max_particles}
 ///   estimate: {cell_xy_m, cell_yaw_deg, max_modes}
 /// `where` prefixes errors ("run.yaml: pf"). `recovery_centre_given`, when non-null, tells

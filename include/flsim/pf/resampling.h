@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "flsim/geometry/pose.h"
 #include "flsim/pf/particle_set.h"
 #include "flsim/pf/pf_params.h"
 #include "flsim/pf/pf_rng.h"
@@ -40,14 +41,18 @@ struct ResampleScratch {
 struct ResampleResult {
   size_t particles{0};  // N after resampling
   size_t injected{0};   // random particles (recovery)
+  size_t orbited{0};    // particles moved by an orbit move
 };
 
 /// Resamples `particles` with normalised weights `w`: systematic with N outputs, or, with
 /// KLD enabled, multinomial draws until the KLD bound; then, with recovery enabled, each output
 /// is replaced by a random pose with probability `inject_probability`. Log weights become
 /// uniform (-log N). Allocation-free once the scratch has grown to the largest N.
+/// `orbit_centres` (map x, y of the assets detected in the frame) feed the orbit moves
+/// (params.orbit; none when empty).
 ResampleResult resample(const PfParams& params, const std::vector<double>& w, double inject_probability,
-                        ParticleSet& particles, PfRng& rng, ResampleScratch& scratch);
+                        ParticleSet& particles, PfRng& rng, ResampleScratch& scratch,
+                        const std::vector<Vector2>& orbit_centres = {});
 
 /// The KLD bound (Fox 2003): particles needed so that, with probability 1 - delta (quantile
 /// z), the KL divergence between the sample-based and the true posterior is below `error`,
