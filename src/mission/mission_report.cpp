@@ -124,6 +124,7 @@ nlohmann::json metricsJson(const MissionSetup& setup, const MissionResult& r) {
         {"alpha_slow", p.recovery.alpha_slow},
         {"alpha_fast", p.recovery.alpha_fast},
         {"radius_m", p.recovery.radius_m}}},
+      {"orbit", {{"fraction", p.orbit.fraction}}},
       {"kld",
        {{"enabled", p.kld.enabled}, {"min_particles", p.kld.min_particles}, {"max_particles", p.kld.max_particles}}},
       {"estimate",

@@ -85,6 +85,7 @@ TEST_F(MissionReport, MetricsJsonNamesTheRunAndItsFigures) {
   EXPECT_EQ(j["convergence"]["converged"], result_->metrics.converged);
   EXPECT_GT(j["mission_realtime_factor"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(j["pf"]["sad"]["eta"].get<double>(), result_->options.pf.sad.eta);
+  EXPECT_DOUBLE_EQ(j["pf"]["orbit"]["fraction"].get<double>(), 0.0);
   EXPECT_TRUE(j["sonar"].is_object());
   EXPECT_TRUE(j["timing"].contains("render_time_s"));
 }
