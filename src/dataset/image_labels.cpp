@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "flsim/labels/obb_from_pixels.h"
 #include "flsim/labels/place_region.h"
 
 namespace flsim {
@@ -89,16 +90,7 @@ ClippedBox clipBox(const Obb& box, const Polygon2& region, double width, double 
     std::vector<cv::Point2f> pts;
     pts.reserve(c.polygon.size());
     for (const auto& p : c.polygon) pts.emplace_back(float(p.x()), float(p.y()));
-    const cv::RotatedRect rr = cv::minAreaRect(pts);
-    Obb r;
-    r.center = Vector2(rr.center.x, rr.center.y);
-    double angle = degToRad(rr.angle);
-    while (angle >= kPi / 2) angle -= kPi;
-    while (angle < -kPi / 2) angle += kPi;
-    r.angle = angle;
-    r.size = Vector2(rr.size.width, rr.size.height);
-    r.updateCorners();
-    c.corners_px = r.corners;
+    c.corners_px = minAreaObb(pts).corners;
   }
   for (size_t i = 0; i < 4; ++i)
     c.corners[i] =
@@ -138,18 +130,7 @@ PixelBoxes pixelBoxes(const SonarFrame& f, size_t assets, long min_pixels) {
       pts.emplace_back(float(b + 1), float(v));
       pts.emplace_back(float(b + 1), float(v + 1));
     }
-    // The same conversion as obbFromPixels.
-    const cv::RotatedRect rr = cv::minAreaRect(pts);
-    Obb obb;
-    obb.center = Vector2(rr.center.x, rr.center.y);
-    double angle = degToRad(rr.angle);
-    while (angle >= kPi / 2) angle -= kPi;
-    while (angle < -kPi / 2) angle += kPi;
-    obb.angle = angle;
-    obb.size = Vector2(rr.size.width, rr.size.height);
-    obb.in_view = true;
-    obb.updateCorners();
-    out.obbs[j] = obb;
+    out.obbs[j] = minAreaObb(pts);  // the same conversion as obbFromPixels
   }
   return out;
 }

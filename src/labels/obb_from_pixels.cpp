@@ -11,6 +11,20 @@ std::vector<long> assetPixelCounts(const SonarFrame& f, size_t assets) {
   return counts;
 }
 
+Obb minAreaObb(const std::vector<cv::Point2f>& points) {
+  const cv::RotatedRect rr = cv::minAreaRect(points);
+  Obb obb;
+  obb.center = Vector2(rr.center.x, rr.center.y);
+  double angle = degToRad(rr.angle);
+  while (angle >= kPi / 2) angle -= kPi;
+  while (angle < -kPi / 2) angle += kPi;
+  obb.angle = angle;
+  obb.size = Vector2(rr.size.width, rr.size.height);
+  obb.in_view = true;
+  obb.updateCorners();
+  return obb;
+}
+
 std::optional<Obb> obbFromPixels(const SonarFrame& f, uint16_t instance_id, long min_pixels) {
   // Boundary pixels suffice for the hull; their four corners make the rectangle enclose the
   // pixel squares.
@@ -29,19 +43,7 @@ std::optional<Obb> obbFromPixels(const SonarFrame& f, uint16_t instance_id, long
       for (int c = 0; c < 4; ++c) pts.emplace_back(float(u + (c & 1)), float(v + (c >> 1)));
     }
   if (count < std::max(1L, min_pixels)) return std::nullopt;
-  const cv::RotatedRect rr = cv::minAreaRect(pts);
-  Obb obb;
-  obb.center = Vector2(rr.center.x, rr.center.y);
-  double angle = degToRad(rr.angle);
-  const double w = rr.size.width, h = rr.size.height;
-  // A box is the same after a half turn, so the angle is taken modulo pi.
-  while (angle >= kPi / 2) angle -= kPi;
-  while (angle < -kPi / 2) angle += kPi;
-  obb.angle = angle;
-  obb.size = Vector2(w, h);
-  obb.in_view = true;
-  obb.updateCorners();
-  return obb;
+  return minAreaObb(pts);
 }
 
 }  // namespace flsim
