@@ -82,7 +82,8 @@ void computeMetrics(const MissionOptions& o, MissionResult& r) {
 
 }  // namespace
 
-MissionResult runMission(const MissionSetup& setup, const MissionOptions& options, const FrameCallback& on_frame) {
+MissionResult runMission(const MissionSetup& setup, const MissionOptions& options, const FrameCallback& on_frame,
+                         const MissionFrames* frames) {
   options.validate("run");
   const auto t_start = Clock::now();
   const Mission& mission = setup.mission();
@@ -134,6 +135,14 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
   const Isometry3 X_BS = sonar.mountPose();
   const double reach2_base = sonar.max_range_m;
   const bool render_all = options.render_all_frames || bool(on_frame);
+  const MissionFrames* cache = on_frame ? nullptr : frames;
+  if (cache) {
+    require(cache->asset_pixels.size() == n_frames,
+            setup.name() + ": cached frames: " + std::to_string(cache->asset_pixels.size()) + " frames, the mission has " +
+                std::to_string(n_frames));
+    for (const std::vector<long>& c : cache->asset_pixels)
+      require(c.size() == scene.assets.size(), setup.name() + ": cached frames: wrong asset count");
+  }
   SonarFrame frame, empty;
   empty.resize(int(renderer.bearings().size()), sonar.numRangeBins(), sonar.image_width_px, sonar.image_height_px);
   std::fill(empty.fan_instance.begin(), empty.fan_instance.end(), uint16_t(0));
@@ -165,13 +174,16 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
       }
     }
     auto t0 = Clock::now();
-    if (rendered) renderer.render(X_MS, hashKeys(seed, kSpeckleStream), f, frame);
+    if (rendered && !cache) renderer.render(X_MS, hashKeys(seed, kSpeckleStream), f, frame);
     auto t1 = Clock::now();
 
     // Perceive.
     PerceptionInput in;
-    in.frame = rendered ? &frame : &empty;
-    pixels = assetPixelCounts(*in.frame, scene.assets.size());
+    in.frame = rendered && !cache ? &frame : &empty;
+    if (cache)
+      pixels = cache->asset_pixels[f];
+    else
+      pixels = assetPixelCounts(*in.frame, scene.assets.size());
     in.asset_pixels = &pixels;
     in.X_MS_true = X_MS;
     in.frame_index = f;
@@ -210,7 +222,7 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
     st.ess = stats.ess;
     st.resampled = stats.resampled;
     st.particles = stats.particles;
-    st.injected = stats.injected;
+    st.injected = stats.injected + stats.reset_injected;
     st.clusters = estimate.clusters;
     st.top_mode_weight = estimate.modes.empty() ? 0.0 : estimate.modes.front().weight;
     st.detections = int(detections.size());

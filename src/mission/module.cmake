@@ -3,6 +3,7 @@
 flsim_module(mission
   SOURCES src/mission/mission_setup.cpp src/mission/mission_options.cpp src/mission/mission_run.cpp
           src/mission/mission_report.cpp src/mission/mission_benchmark.cpp
+          src/mission/mission_frames.cpp
   DEPS flsim_pf flsim_perception flsim_nav)
 list(APPEND FLSIM_CLI_LIBS flsim_mission)
 flsim_test(mission_test

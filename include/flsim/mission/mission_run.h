@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "flsim/mission/mission_frames.h"
 #include "flsim/mission/mission_options.h"
 #include "flsim/mission/mission_setup.h"
 #include "flsim/nav/stamped_pose.h"
@@ -34,7 +35,7 @@ struct StepRecord {
   double ess{0.0};                  // effective sample size before resampling
   bool resampled{false};
   size_t particles{0};
-  size_t injected{0};           // recovery particles this update
+  size_t injected{0};           // particles replaced this update (recovery or sensor resetting)
   size_t clusters{0};           // modes found by the estimate
   double top_mode_weight{0.0};  // [0, 1]
   int detections{0};            // boxes from the detector
@@ -113,7 +114,11 @@ using FrameCallback = std::function<void(const FrameView&)>;
 
 /// Runs the closed loop once. Throws Error for invalid options. Deterministic: the same setup
 /// and options give the same result bits (timings aside) for any thread count. With
-/// `on_frame`, every frame is rendered and passed to it.
-MissionResult runMission(const MissionSetup& setup, const MissionOptions& options, const FrameCallback& on_frame = {});
+/// `on_frame`, every frame is rendered and passed to it. With `frames` (renderMissionFrames of
+/// this setup) and no `on_frame`, nothing is rendered: perception reads the cached pixel counts,
+/// and the records are bit-identical to a rendered run (StepRecord::rendered then says whether
+/// the frame would have been rendered). Throws Error when `frames` does not fit the mission.
+MissionResult runMission(const MissionSetup& setup, const MissionOptions& options, const FrameCallback& on_frame = {},
+                         const MissionFrames* frames = nullptr);
 
 }  // namespace flsim
