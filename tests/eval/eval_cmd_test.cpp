@@ -1,0 +1,135 @@
+// `flsim eval` end to end on a tiny mission: every file, the same bytes for 1 and 2 threads and
+// after --shard + merge, and one clear error line, exit 2 and no output for bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class EvalCmd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("flsim_evalcmd_" + std::to_string(::getpid()) + "_" +
+                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "missions");
+    // "Mission 1": a 14 m pass beside the wellhead; a reduced sonar; few particles.
+    std::ofstream(dir_ / "missions" / "mission1.yaml") << "scene: " << FLSIM_SOURCE_DIR << "/scenes/plant.yaml\n"
+                                                       << "start: {x: 10, y: 2, yaw_deg: 90}\n"
+                                                       << "legs:\n  - goto: {x: 10, y: 16}\n";
+    std::ofstream(dir_ / "sonar.yaml") << "num_beams: 96\nelevation_rays: 12\n";
+    std::ofstream(dir_ / "eval.yaml") << "missions: [1]\nmissions_dir: missions\nsonar: sonar.yaml\nruns: 2\n"
+                                      << "run: {particles: 150}\n"
+                                      << "sweep: {runs: 1, detector_noise_scale: [1, 4], miss_probability: [0.1],\n"
+                                      << "        wrong_region_probability: [0.05], particles: [100]}\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  int run(const std::string& args, const std::string& global = "") {
+    const std::string cmd = "cd '" + std::string(FLSIM_SOURCE_DIR) + "' && '" + FLSIM_BINARY + "' " + global +
+                            " eval " + args + " >'" + (dir_ / "out.txt").string() + "' 2>'" +
+                            (dir_ / "err.txt").string() + "'";
+    const int status = std::system(cmd.c_str());
+    out_ = readFile(dir_ / "out.txt");
+    err_ = readFile(dir_ / "err.txt");
+    fs::remove(dir_ / "out.txt");
+    fs::remove(dir_ / "err.txt");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string config() const { return "--config '" + (dir_ / "eval.yaml").string() + "'"; }
+  void expectCleanError(const std::string& args, const std::string& what, const fs::path& out) {
+    EXPECT_EQ(run(args), 2) << args << "\n" << out_ << err_;
+    EXPECT_EQ(err_.rfind("flsim: error: ", 0), 0u) << err_;
+    EXPECT_NE(err_.find(what), std::string::npos) << "expected '" << what << "' in: " << err_;
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  std::map<std::string, std::string> filesOf(const fs::path& d) {
+    std::map<std::string, std::string> m;
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().filename() != "timing.json") m[e.path().filename().string()] = readFile(e.path());
+    return m;
+  }
+
+  fs::path dir_;
+  std::string out_, err_;
+};
+
+TEST_F(EvalCmd, SameBytesForOneAndTwoThreadsAndAfterShardAndMerge) {
+  const fs::path a = dir_ / "a", b = dir_ / "b", m = dir_ / "m";
+  ASSERT_EQ(run(config() + " --sweep --out '" + a.string() + "'", "--threads 2"), 0) << err_;
+  EXPECT_NE(out_.find("PF-SAD+PRec"), std::string::npos) << out_;
+  ASSERT_EQ(run(config() + " --sweep --out '" + b.string() + "'", "--threads 1"), 0) << err_;
+  for (int i = 0; i < 2; ++i)
+    ASSERT_EQ(run(config() + " --sweep --shard " + std::to_string(i) + "/2 --out '" +
+                  (dir_ / ("s" + std::to_string(i))).string() + "'"),
+              0)
+        << err_;
+  EXPECT_TRUE(fs::exists(dir_ / "s0" / "shard.json"));
+  ASSERT_EQ(run("merge --out '" + m.string() + "' '" + (dir_ / "s1").string() + "' '" + (dir_ / "s0").string() + "'"),
+            0)
+      << err_;
+  const auto fa = filesOf(a), fb = filesOf(b), fm = filesOf(m);
+  for (const char* f : {"report.md", "results.json", "runs.csv", "samples.csv", "mission1_tracking.png",
+                        "mission1_localization.png", "sweep.png"})
+    EXPECT_TRUE(fa.count(f)) << f;
+  EXPECT_TRUE(fs::exists(a / "timing.json"));
+  EXPECT_EQ(fa, fb);
+  EXPECT_EQ(fa, fm);
+  const nlohmann::json j = nlohmann::json::parse(fa.at("results.json"));
+  EXPECT_EQ(j["localization"]["PF-SAD"]["mission1"]["runs"], 2);
+  EXPECT_EQ(j["tracking"]["PF-SAD+PRec"]["mission1"]["runs"], 2);
+  EXPECT_EQ(j["sweep"]["detector_noise_scale"]["values"].size(), 2u);
+  const nlohmann::json t = nlohmann::json::parse(readFile(a / "timing.json"));
+  EXPECT_EQ(t["threads"], 2);
+  EXPECT_GT(t["wall_time_s"].get<double>(), 0.0);
+  // Flags override the config.
+  const fs::path c = dir_ / "c";
+  ASSERT_EQ(run(config() + " --runs 1 --modes tracking --methods PF-SAD --seed 5 --out '" + c.string() + "'"), 0)
+      << err_;
+  const nlohmann::json k = nlohmann::json::parse(readFile(c / "results.json"));
+  EXPECT_EQ(k["tracking"]["PF-SAD"]["mission1"]["runs"], 1);
+  EXPECT_FALSE(k.contains("localization"));
+  EXPECT_FALSE(k["tracking"].contains("PF-SAD+PRec"));
+  EXPECT_EQ(k["plan"]["seed"], 5);
+}
+
+TEST_F(EvalCmd, BadInputGivesOneErrorLineAndNoOutput) {
+  const fs::path out = dir_ / "out";
+  const std::string o = " --out '" + out.string() + "'";
+  expectCleanError(config() + " --missions 1,7" + o, "--missions: unknown mission 7", out);
+  expectCleanError(config() + " --missions 1,x" + o, "'x' is not a mission number", out);
+  expectCleanError(config() + " --runs 0" + o, "--runs: must be in [1", out);
+  expectCleanError(config() + " --shard 2/2" + o, "--shard: need 0 <= i < N", out);
+  expectCleanError(config() + " --shard two" + o, "--shard: expected i/N", out);
+  expectCleanError(config() + " --methods PF-XYZ" + o, "unknown method 'PF-XYZ'", out);
+  expectCleanError(config() + " --modes flying" + o, "--modes", out);
+  expectCleanError("--config '" + (dir_ / "nope.yaml").string() + "'" + o, "nope.yaml", out);
+  std::ofstream(dir_ / "bad.yaml") << "runs: 2\nrunz: 3\n";
+  expectCleanError("--config '" + (dir_ / "bad.yaml").string() + "'" + o, "bad.yaml: runz: unknown key", out);
+  std::ofstream(dir_ / "file") << "x";
+  expectCleanError(config() + " --out '" + (dir_ / "file" / "sub").string() + "'", "file", dir_ / "file" / "sub");
+  expectCleanError("merge --out '" + out.string() + "' '" + (dir_ / "missions").string() + "'", "not an eval shard",
+                   out);
+  // A lone shard cannot be merged.
+  ASSERT_EQ(run(config() + " --modes tracking --runs 1 --shard 0/2 --out '" + (dir_ / "s0").string() + "'"), 0) << err_;
+  expectCleanError("merge --out '" + out.string() + "' '" + (dir_ / "s0").string() + "'", "shard 1/2 is missing", out);
+}
+
+}  // namespace
