@@ -168,11 +168,17 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
 void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, uint64_t seed,
                              uint64_t frame_index, SonarFrame& f) const {
   const size_t row = size_t(beam) * bins_;
-  float* echo = &f.echo[row];
-  float* peak = &f.polar[row];  // scratch: polar is only formed after every beam is cast
-  uint16_t* inst = &f.polar_instance[row];
-  float* range = &f.polar_range[row];
-  uint32_t* keys = &f.speckle_key[row];
+  // The strongest deposit per bin and its speckle key are only needed while this beam is
+  // formed: per-thread rows that stay in L1, not frame-sized arrays.
+  thread_local std::vector<float> peak_row;
+  thread_local std::vector<uint32_t> key_row;
+  peak_row.resize(size_t(bins_));
+  key_row.resize(size_t(bins_));
+  float* __restrict echo = &f.echo[row];
+  float* __restrict peak = peak_row.data();
+  uint16_t* __restrict inst = &f.polar_instance[row];
+  float* __restrict range = &f.polar_range[row];
+  uint32_t* __restrict keys = key_row.data();  // bins without a deposit keep stale keys: their echo is 0
   std::fill(echo, echo + bins_, 0.0f);
   std::fill(peak, peak + bins_, 0.0f);
   std::fill(inst, inst + bins_, uint16_t(0));
@@ -191,21 +197,45 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const int E = config_.elevation_rays;
 
   // Pass 1: shade every hit of the beam into the per-thread hit table (elevation order).
+  // First the raw hits, then the seabed slopes of all of them (independent lookups into a
+  // texture far larger than the cache, so issued back to back they overlap), then shading.
   thread_local std::vector<BeamHit> hits;
+  thread_local std::vector<RawHit> raw;
+  thread_local std::vector<int> hit_rays;
   hits.resize(size_t(rays_per_beam_));
+  raw.resize(size_t(rays_per_beam_));
+  hit_rays.resize(size_t(rays_per_beam_));
   for (auto& h : hits) h.geom = -1;
+  int n_hits = 0;
   castBeam(beam, R, o, [&](int r, float t, unsigned geom, float nx, float ny, float nz, float dx, float dy, float dz) {
     BeamHit& h = hits[size_t(r)];
     h.t = t;
     h.geom = int(geom);
     if (t < rmin || t >= rmax) return;  // still recorded: it bounds its neighbours' footprints
+    RawHit& w = raw[size_t(r)];
+    w.nx = nx, w.ny = ny, w.nz = nz, w.dx = dx, w.dy = dy, w.dz = dz;
+    w.px = o.x() + t * dx, w.py = o.y() + t * dy, w.pz = o.z() + t * dz;
+    w.textured = scene_.surface(geom).textured;
+    hit_rays[size_t(n_hits++)] = r;
+  });
+  for (int j = 0; j < n_hits; ++j) {
+    RawHit& w = raw[size_t(hit_rays[size_t(j)])];
+    if (w.textured) texture.slope(w.px, w.py, w.sx, w.sy);
+  }
+  for (int j = 0; j < n_hits; ++j) {
+    const int r = hit_rays[size_t(j)];
+    BeamHit& h = hits[size_t(r)];
+    const RawHit& w = raw[size_t(r)];
+    const float t = h.t;
+    const unsigned geom = unsigned(h.geom);
+    float nx = w.nx, ny = w.ny, nz = w.nz;
+    const float dx = w.dx, dy = w.dy, dz = w.dz;
     const SurfaceInfo& surf = scene_.surface(geom);
     float inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
     nx *= inv, ny *= inv, nz *= inv;
-    const float px = o.x() + t * dx, py = o.y() + t * dy, pz = o.z() + t * dz;
+    const float px = w.px, py = w.py, pz = w.pz;
     if (surf.textured) {
-      float sx, sy;
-      texture.slope(px, py, sx, sy);
+      const float sx = w.sx, sy = w.sy;
       const float sgn = nz >= 0.0f ? 1.0f : -1.0f;
       nx -= sgn * sx, ny -= sgn * sy;
       inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
@@ -257,12 +287,13 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
                            : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r)));
     }
     h.instance = surf.instance_id;
-  });
+  }
 
   // Pass 2: deposit each echo over its range footprint. Where an elevation neighbour hit a
   // different surface (an edge: a pipe in front of the seabed), the footprint stops halfway to
   // that neighbour's range, so an echo does not bleed past the end of the object that made it.
   const float fbins = float(bins_);
+  int k_lo = bins_, k_hi = 0;  // bins any echo was deposited in (speckle is only drawn there)
   for (int r = 0; r < rays_per_beam_; ++r) {
     const BeamHit& h = hits[size_t(r)];
     if (h.geom < 0 || h.t < rmin || h.t >= rmax) continue;
@@ -289,26 +320,33 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     if (bhi <= blo) continue;
     const float density = h.energy / width;
     const int k_end = std::min(bins_, int(std::ceil(bhi)));
-    for (int b = int(blo); b < k_end; ++b) {
+    const int k_begin = int(blo);
+    k_lo = std::min(k_lo, k_begin);
+    k_hi = std::max(k_hi, k_end);
+    // Selects rather than a branch on the (unpredictable) peak test: the loop vectorises.
+    const uint16_t instance = h.instance;
+    const float t = h.t;
+    const uint32_t key = h.key;
+    for (int b = k_begin; b < k_end; ++b) {
       const float overlap = std::min(bhi, float(b + 1)) - std::max(blo, float(b));
       const float c = density * overlap;
       echo[b] += c;
-      if (c > peak[b]) {
-        peak[b] = c;
-        inst[b] = h.instance;
-        range[b] = h.t;
-        keys[b] = h.key;
-      }
+      const bool take = c > peak[b];
+      peak[b] = take ? c : peak[b];
+      inst[b] = take ? instance : inst[b];
+      range[b] = take ? t : range[b];
+      keys[b] = take ? key : keys[b];
     }
   }
 
   // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
   // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
   // scene and decorrelate as the scatterers in them change).
+  // Bins outside [k_lo, k_hi) hold no echo, and 0 times a variate stays 0.
   if (im.speckle == SpeckleModel::kExponential) {
-    for (int k = 0; k < bins_; ++k) echo[k] *= exponentialFromBits(streamBits(keys[k], uint32_t(k)));
+    for (int k = k_lo; k < k_hi; ++k) echo[k] *= exponentialFromBits(streamBits(keys[k], uint32_t(k)));
   } else if (im.speckle == SpeckleModel::kRayleigh) {  // unit-mean Rayleigh: sqrt(4/pi Exp(1))
-    for (int k = 0; k < bins_; ++k)
+    for (int k = k_lo; k < k_hi; ++k)
       echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
   }
 }
@@ -414,7 +452,6 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   polar_range.assign(np, 0.0f);
   echo.assign(np, 0.0f);
   prefix.assign(size_t(beams + 1) * bins, 0.0f);
-  speckle_key.assign(np, 0);
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);

@@ -50,6 +50,15 @@ class SonarRenderer {
   double absorptionDbPerM() const { return absorption_db_per_m_; }
 
  private:
+  // A ray hit as cast, before shading (scratch of formBeam).
+  struct RawHit {
+    float nx, ny, nz;  // geometric normal (not normalised)
+    float dx, dy, dz;  // ray direction in M
+    float px, py, pz;  // [m] hit point in M
+    float sx, sy;      // seabed texture slope (textured surfaces only)
+    bool textured;
+  };
+
   template <typename HitFn>
   void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, HitFn&& on_hit) const;
   void formBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, uint64_t seed,

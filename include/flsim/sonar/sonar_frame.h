@@ -29,7 +29,6 @@ struct SonarFrame {
   // Scratch (kept to avoid reallocation).
   std::vector<float> echo;            // [beam][bin] accumulated echo before leakage
   std::vector<float> prefix;          // [(beam+1)][bin] beam-wise prefix sums for side lobes
-  std::vector<uint32_t> speckle_key;  // [beam][bin] key of the strongest scatterer
 
   void resize(int n_beams, int n_bins, int w, int h);
   size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
