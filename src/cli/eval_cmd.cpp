@@ -81,8 +81,9 @@ void runEval(const EvalArgs& a) {
   const size_t jobs = makeEvalPlan(config, setups).jobs.size();
   std::printf("flsim eval: %zu runs (%zu modes x %zu methods x %zu missions x %zu%s)%s, %d threads\n",
               (jobs + size_t(shard.count) - 1 - size_t(shard.index)) / size_t(shard.count), config.modes.size(),
-              config.methods.size(), config.missions.size(), config.runs, config.sweep.enabled ? ", plus the sweep" : "",
-              shard.count > 1 ? (", shard " + a.shard).c_str() : "", tbb::this_task_arena::max_concurrency());
+              config.methods.size(), config.missions.size(), config.runs,
+              config.sweep.enabled ? ", plus the sweep" : "", shard.count > 1 ? (", shard " + a.shard).c_str() : "",
+              tbb::this_task_arena::max_concurrency());
   std::fflush(stdout);
   // Progress on stderr: a line every 10 s and at the end (runs finish in any order).
   std::mutex mutex;
@@ -104,8 +105,7 @@ void runEval(const EvalArgs& a) {
     return;
   }
   const EvalResults joined = joinShards({std::move(result)}, {a.out});
-  writeEvalOutputs(joined, out,
-                   {{"wall_time_s", wall}, {"threads", tbb::this_task_arena::max_concurrency()}});
+  writeEvalOutputs(joined, out, {{"wall_time_s", wall}, {"threads", tbb::this_task_arena::max_concurrency()}});
   out.commit();
   printTable(joined);
   double render = 0.0;
@@ -146,7 +146,8 @@ void addEvalCommand(CLI::App& app) {
   cmd->add_option("--sweep-runs", a->sweep_runs, "runs per sweep point, method and mission (default 5)");
   cmd->add_option("--shard", a->shard, "run part i of N (0-based, i/N); join the parts with `flsim eval merge`");
 
-  CLI::App* merge = cmd->add_subcommand("merge", "join shard directories into one evaluation, byte-identical to one run");
+  CLI::App* merge =
+      cmd->add_subcommand("merge", "join shard directories into one evaluation, byte-identical to one run");
   merge->add_option("--out", m->out, "output directory (written all-or-nothing)")->required();
   merge->add_option("shards", m->shards, "shard directories written with --shard i/N")->required();
   merge->callback([m] { runMerge(*m); });

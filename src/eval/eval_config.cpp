@@ -83,30 +83,42 @@ void EvalDefinitions::validate(const std::string& where) const {
 
 const char* sweepParameterName(SweepParameter p) {
   switch (p) {
-    case SweepParameter::kDetectorNoise: return "detector_noise_scale";
-    case SweepParameter::kMissProbability: return "miss_probability";
-    case SweepParameter::kWrongRegionProbability: return "wrong_region_probability";
-    case SweepParameter::kParticles: return "particles";
+    case SweepParameter::kDetectorNoise:
+      return "detector_noise_scale";
+    case SweepParameter::kMissProbability:
+      return "miss_probability";
+    case SweepParameter::kWrongRegionProbability:
+      return "wrong_region_probability";
+    case SweepParameter::kParticles:
+      return "particles";
   }
   return "?";
 }
 
 const char* sweepParameterLabel(SweepParameter p) {
   switch (p) {
-    case SweepParameter::kDetectorNoise: return "detector centre and angle noise [x default]";
-    case SweepParameter::kMissProbability: return "detector miss probability [-]";
-    case SweepParameter::kWrongRegionProbability: return "PRec wrong-region probability [-]";
-    case SweepParameter::kParticles: return "particles [-]";
+    case SweepParameter::kDetectorNoise:
+      return "detector centre and angle noise [x default]";
+    case SweepParameter::kMissProbability:
+      return "detector miss probability [-]";
+    case SweepParameter::kWrongRegionProbability:
+      return "PRec wrong-region probability [-]";
+    case SweepParameter::kParticles:
+      return "particles [-]";
   }
   return "?";
 }
 
 const std::vector<double>& SweepConfig::values(SweepParameter p) const {
   switch (p) {
-    case SweepParameter::kDetectorNoise: return detector_noise_scale;
-    case SweepParameter::kMissProbability: return miss_probability;
-    case SweepParameter::kWrongRegionProbability: return wrong_region_probability;
-    case SweepParameter::kParticles: return particles;
+    case SweepParameter::kDetectorNoise:
+      return detector_noise_scale;
+    case SweepParameter::kMissProbability:
+      return miss_probability;
+    case SweepParameter::kWrongRegionProbability:
+      return wrong_region_probability;
+    case SweepParameter::kParticles:
+      return particles;
   }
   return particles;
 }
@@ -125,8 +137,7 @@ void SweepConfig::validate(const std::string& where, const MissionOptions& base)
     noDuplicates(v, w);
     for (double x : v) {
       require(std::isfinite(x) && x >= 0.0, w + ": values must be finite and >= 0, got " + formatNumber(x));
-      if (p == SweepParameter::kDetectorNoise)
-        require(x <= 100.0, w + ": at most 100, got " + formatNumber(x));
+      if (p == SweepParameter::kDetectorNoise) require(x <= 100.0, w + ": at most 100, got " + formatNumber(x));
       if (p == SweepParameter::kMissProbability)
         require(x <= 1.0, w + ": a probability must be <= 1, got " + formatNumber(x));
       if (p == SweepParameter::kWrongRegionProbability)
@@ -241,8 +252,7 @@ EvalConfig parseEvalConfig(const YAML::Node& root, const std::string& where, con
     c.sweep.runs = size_t(s.integer("runs", long(c.sweep.runs)));
     for (int k = 0; k < kNumSweepParameters; ++k) {
       const SweepParameter p = SweepParameter(k);
-      if (s.has(sweepParameterName(p)))
-        c.sweep.values(p) = s.numbers(sweepParameterName(p));
+      if (s.has(sweepParameterName(p))) c.sweep.values(p) = s.numbers(sweepParameterName(p));
     }
     s.finish();
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -74,6 +75,7 @@ json cellJson(const CellSummary& c) {
   return {{"runs", c.runs},
           {"successes", c.successes},
           {"success_rate", c.success_rate},
+          {"success_rate_ci95", {c.success_ci95_low, c.success_ci95_high}},
           {"accuracy_mean_m", opt(c.accuracy_mean_m)},
           {"accuracy_std_m", opt(c.accuracy_std_m)},
           {"convergence_distance_mean_m", opt(c.convergence_mean_m)},
@@ -104,9 +106,8 @@ std::string breakSentence(const EvalResults& r, ObservationSet method, SweepPara
   std::vector<size_t> order(values.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   const bool fewer_is_harder = p == SweepParameter::kParticles;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return fewer_is_harder ? values[a] > values[b] : values[a] < values[b];
-  });
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return fewer_is_harder ? values[a] > values[b] : values[a] < values[b]; });
   std::string rates;
   long broke = -1;
   for (size_t i : order) {
@@ -126,6 +127,14 @@ std::string breakSentence(const EvalResults& r, ObservationSet method, SweepPara
 }
 
 }  // namespace
+
+std::pair<double, double> wilsonInterval95(size_t successes, size_t runs) {
+  if (runs == 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, n = double(runs), p = double(successes) / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z / (1 + z * z / n) * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
 
 std::optional<PaperCell> paperTableI(ObservationSet method, int mission) {
   // ../shared/ANCHORS.md, Table I of the paper.
@@ -176,6 +185,7 @@ std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, Obs
   }
   if (c.runs == 0) return std::nullopt;
   c.success_rate = double(c.successes) / double(c.runs);
+  std::tie(c.success_ci95_low, c.success_ci95_high) = wilsonInterval95(c.successes, c.runs);
   if (samples) c.position_error_mean_m = pos_sum / double(samples), c.yaw_error_mean_rad = yaw_sum / double(samples);
   c.final_position_error_median_m = median(finals);
   if (!conv.empty()) {
@@ -218,7 +228,10 @@ std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
   if (m3 >= 0) {
     const CellSummary sad = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSad, size_t(m3));
     const bool half = sad.success_rate >= 0.3 && sad.success_rate <= 0.7;
-    std::string s = "Mission 3, PF-SAD: " + rateText(sad) + " successful localizations (paper 50 %); expected about half: " +
+    const bool paper_inside = sad.success_ci95_low <= 0.5 && 0.5 <= sad.success_ci95_high;
+    std::string s = "Mission 3, PF-SAD: " + rateText(sad) + " successful localizations (95 % interval " +
+                    fmt("%.0f", 100 * sad.success_ci95_low) + "-" + fmt("%.0f", 100 * sad.success_ci95_high) +
+                    " %; paper 50 %, " + (paper_inside ? "inside" : "outside") + " it); expected about half: " +
                     (half ? "yes." : (sad.success_rate < 0.3 ? "no, fewer." : "no, more."));
     size_t failed = sad.runs - sad.successes;
     if (failed > 0) {
@@ -242,15 +255,44 @@ std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
     list += evalMissionName(p.missions[m]) + " " + rateText(c);
   }
   out.push_back("PF-SAD+PRec: " + list + "; expected success in all runs: " +
-                (all == cells ? "yes." : "no, in " + std::to_string(cells - all) + " of " + std::to_string(cells) +
-                                             " missions some runs failed."));
+                (all == cells ? "yes."
+                              : "no, in " + std::to_string(cells - all) + " of " + std::to_string(cells) +
+                                    " missions some runs failed."));
+  // Why runs failed: how many ended on a rigid rotation about an asset (the SAD ambiguity).
+  for (ObservationSet method : p.methods) {
+    size_t failed = 0, rotations = 0, twins = 0, near = 0;
+    for (size_t m = 0; m < p.missions.size(); ++m) {
+      const CellSummary c = *summarizeCell(r, RunMode::kLocalization, method, m);
+      for (const auto& [k, n] : c.failures) {
+        failed += n;
+        if (k == "mirrored twin") twins += n;
+        if (k == "mirrored twin" || k.rfind("rotated about", 0) == 0) rotations += n;
+        if (k == "near miss" || k == "yaw only") near += n;
+      }
+    }
+    if (failed == 0) continue;
+    std::string t = std::string(evalMethodName(method)) + ": of its " + std::to_string(failed) +
+                    " failed localizations, " + std::to_string(rotations) +
+                    " ended on a rigid rotation of the true pose "
+                    "about an asset (" +
+                    std::to_string(twins) + " of them the mirrored twin), " + std::to_string(near) +
+                    " near the truth but outside the bound at the end, " + std::to_string(failed - rotations - near) +
+                    " elsewhere.";
+    if (2 * rotations > failed)
+      t += " Most failures are the ambiguity SAD leaves (a box pins the asset's centre, not the side it is seen "
+           "from)" +
+           std::string(method == ObservationSet::kSadPrec ? ", which PRec did not always resolve." : ".");
+    out.push_back(t);
+  }
   // Does PRec help where SAD is ambiguous?
   for (size_t m = 0; m < p.missions.size(); ++m) {
     const CellSummary a = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSad, m);
     const CellSummary b = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSadPrec, m);
-    const char* verdict = b.success_rate > a.success_rate ? "improves on" : b.success_rate == a.success_rate ? "equals" : "is worse than";
-    out.push_back(evalMissionName(p.missions[m]) + ": PF-SAD+PRec (" + pct(b.success_rate) + ") " + verdict + " PF-SAD (" +
-                  pct(a.success_rate) + ").");
+    const char* verdict = b.success_rate > a.success_rate    ? "improves on"
+                          : b.success_rate == a.success_rate ? "equals"
+                                                             : "is worse than";
+    out.push_back(evalMissionName(p.missions[m]) + ": PF-SAD+PRec (" + pct(b.success_rate) + ") " + verdict +
+                  " PF-SAD (" + pct(a.success_rate) + ").");
   }
   return out;
 }
@@ -267,8 +309,9 @@ json resultsJson(const EvalResults& r) {
   for (ObservationSet method : {ObservationSet::kSad, ObservationSet::kSadPrec})
     for (int m = 1; m <= 3; ++m) {
       const PaperCell c = *paperTableI(method, m);
-      paper["localization"][evalMethodName(method)][evalMissionName(m)] = {
-          {"success_rate", c.success_rate}, {"accuracy_mean_m", c.accuracy_mean_m}, {"accuracy_std_m", c.accuracy_std_m}};
+      paper["localization"][evalMethodName(method)][evalMissionName(m)] = {{"success_rate", c.success_rate},
+                                                                           {"accuracy_mean_m", c.accuracy_mean_m},
+                                                                           {"accuracy_std_m", c.accuracy_std_m}};
     }
   paper["tracking"] = {{"position_error_range_m", {0.18, 2.87}}, {"yaw_error_range_rad", {-0.041, 0.034}}};
   j["paper"] = paper;
@@ -289,7 +332,7 @@ json resultsJson(const EvalResults& r) {
             acc.push_back(opt(c.accuracy_mean_m));
           }
           q[evalMethodName(method)][evalMissionName(p.missions[m])] = {{"success_rate", rates},
-                                                                        {"accuracy_mean_m", acc}};
+                                                                       {"accuracy_mean_m", acc}};
         }
       s[sweepParameterName(sp)] = q;
     }
@@ -387,8 +430,10 @@ cv::Mat trackingErrorImage(const EvalResults& r, size_t mission) {
         l.y.push_back(sum / double(runs.size()));
         l.band_low.push_back(quantile(v, 0.1));
         l.band_high.push_back(quantile(v, 0.9));
-        if (panel == 0) ymax = std::max(ymax, quantile(v, 0.9));
-        else yawmax = std::max({yawmax, std::abs(quantile(v, 0.1)), std::abs(quantile(v, 0.9))});
+        if (panel == 0)
+          ymax = std::max(ymax, quantile(v, 0.9));
+        else
+          yawmax = std::max({yawmax, std::abs(quantile(v, 0.1)), std::abs(quantile(v, 0.9))});
       }
     }
     pos.lines.push_back(std::move(lp));
@@ -476,14 +521,21 @@ std::string reportMarkdown(const EvalResults& r) {
        std::to_string(p.seed) + ", missions";
   for (int m : p.missions) s += " " + std::to_string(m);
   s += "; localization: N = " + std::to_string(p.localization_particles) + " particles uniform in a " +
-       fmt("%g", p.localization_radius_m) + " m disc around the start, yaw uniform; tracking: N = " +
-       std::to_string(p.tracking_particles) + " in a " + fmt("%g", p.tracking_radius_m) +
-       " m disc, yaw = truth + U(-pi/20, pi/20). Definitions at the end.\n\n";
+       fmt("%g", p.localization_radius_m) +
+       " m disc around the start, yaw uniform; tracking: N = " + std::to_string(p.tracking_particles) + " in a " +
+       fmt("%g", p.tracking_radius_m) + " m disc, yaw = truth + U(-pi/20, pi/20). Definitions at the end.\n\n";
 
   if (hasMode(p, RunMode::kLocalization)) {
     s += "## Localization (the paper's Table I)\n\n";
+    const auto ci = wilsonInterval95(p.runs / 2, p.runs);
     s += "Success rate and accuracy (mean ± std of the position error after convergence, successful runs only) "
-         "[m]; the paper's figures in brackets.\n\n";
+         "[m]; the paper's figures in brackets. With " +
+         std::to_string(p.runs) +
+         " runs per cell a rate is known "
+         "to within about ±" +
+         fmt("%.0f", 50 * (ci.second - ci.first)) +
+         " % (95 % Wilson interval at 50 %; "
+         "results.json has each cell's interval).\n\n";
     s += "| |";
     for (int m : p.missions) s += " " + evalMissionName(m) + " success | accuracy [m] |";
     s += "\n|---|";
@@ -495,7 +547,8 @@ std::string reportMarkdown(const EvalResults& r) {
         const CellSummary c = *summarizeCell(r, RunMode::kLocalization, method, m);
         const auto paper = paperTableI(method, p.missions[m]);
         s += " " + rateText(c) + (paper ? " [" + pct(paper->success_rate) + "]" : "") + " | " + accuracyText(c) +
-             (paper ? " [" + fmt("%.2f", paper->accuracy_mean_m) + " ± " + fmt("%.3g", paper->accuracy_std_m) + "]" : "") +
+             (paper ? " [" + fmt("%.2f", paper->accuracy_mean_m) + " ± " + fmt("%.3g", paper->accuracy_std_m) + "]"
+                    : "") +
              " |";
       }
       s += "\n";
@@ -510,8 +563,8 @@ std::string reportMarkdown(const EvalResults& r) {
                                : "-";
         std::string fail;
         for (const auto& [k, n] : c.failures) fail += (fail.empty() ? "" : ", ") + std::to_string(n) + " " + k;
-        s += std::string("| ") + evalMethodName(method) + " | " + evalMissionName(p.missions[m]) + " | " + conv + " | " +
-             (fail.empty() ? "none" : fail) + " |\n";
+        s += std::string("| ") + evalMethodName(method) + " | " + evalMissionName(p.missions[m]) + " | " + conv +
+             " | " + (fail.empty() ? "none" : fail) + " |\n";
       }
     const std::vector<std::string> findings = expectedScienceFindings(r);
     if (!findings.empty()) {
@@ -550,9 +603,14 @@ std::string reportMarkdown(const EvalResults& r) {
 
   if (p.sweep.enabled) {
     s += "## Sweep: where the method breaks\n\n";
+    const auto ci = wilsonInterval95(p.sweep.runs / 2, p.sweep.runs);
     s += std::string("Success rate (") + runModeName(p.sweep.mode) + ", " + std::to_string(p.sweep.runs) +
          " runs per point, method and mission) as one parameter at a time moves away from the base options; the "
-         "same seeds at every point of a parameter.\n\n";
+         "same seeds at every point of a parameter. One run is " +
+         fmt("%.0f", 100.0 / double(p.sweep.runs)) + " % of a point and a rate near 50 % is known to within about ±" +
+         fmt("%.0f", 50 * (ci.second - ci.first)) +
+         " %, so read trends, not single steps. In the plot, lines are offset by up to ±1.5 % so that equal "
+         "rates stay visible.\n\n";
     for (int k = 0; k < kNumSweepParameters; ++k) {
       const SweepParameter sp = SweepParameter(k);
       const std::vector<double>& values = p.sweep.values(sp);
@@ -578,8 +636,8 @@ std::string reportMarkdown(const EvalResults& r) {
   s += "## Definitions\n\n";
   s += "- **Samples**: the errors are taken every time the vehicle has travelled " + fmt("%g", d.sample_spacing_m) +
        " m (the paper: \"evaluated each time the vehicle navigates 1 meter\"), at the first sonar frame whose "
-       "ground-truth path length reaches k x " + fmt("%g", d.sample_spacing_m) +
-       " m, k = 1, 2, ...; the start (k = 0) is not a sample.\n";
+       "ground-truth path length reaches k x " +
+       fmt("%g", d.sample_spacing_m) + " m, k = 1, 2, ...; the start (k = 0) is not a sample.\n";
   s += "- **Success**: from some sample to the end of the mission the position error stays below " +
        fmt("%g", d.success_error_m) + " m and |yaw error| below " + fmt("%g", d.success_yaw_rad) +
        " rad. A localizer is only useful if, once it has found the vehicle, it keeps it; a run that is right at "
@@ -594,10 +652,13 @@ std::string reportMarkdown(const EvalResults& r) {
        "are included, so this definition is stricter than the paper's for PF-SAD.\n";
   s += "- **Tracking summaries**: minimum, mean and maximum of the position and (signed) yaw error over every "
        "sample of every run of the cell.\n";
-  s += "- **Failure classes** (from the final pose of a failed run): *yaw only* (last sample within the position "
-       "bound), *mirrored twin* (within 2 m and 0.5 rad of the true pose rotated by pi about an asset: SAD sees a "
-       "box, which is symmetric under a half turn), *rotated about* an asset (at the true distance from the asset "
-       "nearest the truth, within 2 m, elsewhere on that circle), *lost* (anything else).\n";
+  s += "- **Failure classes** (from the last sample and the final pose of a failed run, first match): *yaw only* "
+       "(the last sample is within the position bound), *near miss* (final position error below twice the bound: "
+       "the vehicle was found but an excursion, typically dead reckoning on the return leg, broke the bound late), "
+       "*mirrored twin* (the final estimate is the true pose rotated by about pi, within 20 deg, about an asset: "
+       "same distance from it within 2 m, heading error equal to the rotation within 0.5 rad; SAD sees a box, "
+       "which is symmetric under a half turn), *rotated about* an asset (the same rigid rotation by another "
+       "angle), *lost* (anything else).\n";
   s += "- **Seeds**: run k of (mode, method, mission) uses a hash of (seed, mode, method, mission, k); sweep runs "
        "use another tag and the same seeds at every point of a parameter.\n\n";
   s += "## Configuration\n\n```json\n" + planJson(p).dump(2) + "\n```\n";

@@ -57,30 +57,6 @@ std::vector<EvalJob> planJobs(const EvalPlan& p) {
   return jobs;
 }
 
-// Failure class of a run from its final poses (docs/eval.md "Failure classes").
-std::string classifyFailure(const MissionSetup& setup, const RunScores& s, const Pose2& truth, const Pose2& est,
-                            const EvalDefinitions& d) {
-  if (!s.position_error_m.empty() && s.position_error_m.back() < d.success_error_m) return "yaw only";
-  const Scene& scene = setup.scene();
-  size_t nearest = 0;
-  double best = 1e300;
-  for (size_t j = 0; j < scene.assets.size(); ++j) {
-    const Vector3 a = scene.assets[j].pose().translation();
-    // The twin: the true pose rotated by pi about the asset's origin.
-    const double tx = 2 * a.x() - truth.x, ty = 2 * a.y() - truth.y;
-    if (std::hypot(est.x - tx, est.y - ty) < 2.0 && std::abs(wrapAngle(est.yaw - truth.yaw - kPi)) < 0.5)
-      return "mirrored twin";
-    const double dt = std::hypot(truth.x - a.x(), truth.y - a.y());
-    if (dt < best) best = dt, nearest = j;
-  }
-  if (!scene.assets.empty()) {
-    const Vector3 a = scene.assets[nearest].pose().translation();
-    if (std::abs(std::hypot(est.x - a.x(), est.y - a.y()) - best) < 2.0)
-      return "rotated about " + scene.assets[nearest].spec.name;
-  }
-  return "lost";
-}
-
 RunOutcome scoreOutcome(const MissionSetup& setup, const EvalPlan& plan, const EvalJob& job, const MissionResult& r) {
   RunOutcome o;
   o.job = job.index;
@@ -98,7 +74,7 @@ RunOutcome scoreOutcome(const MissionSetup& setup, const EvalPlan& plan, const E
     o.final_truth = r.steps.back().truth;
     o.final_estimate = r.steps.back().estimate;
   }
-  if (!s.success) o.failure = classifyFailure(setup, s, o.final_truth, o.final_estimate, plan.definitions);
+  if (!s.success) o.failure = classifyFailure(setup.scene(), s, o.final_truth, o.final_estimate, plan.definitions);
   if (job.sweep_parameter >= 0) {
     o.scores.distance_m.clear();
     o.scores.position_error_m.clear();
@@ -201,6 +177,30 @@ std::string exampleFileName(const EvalPlan& plan, const ExampleFigure& e) {
 
 }  // namespace
 
+std::string classifyFailure(const Scene& scene, const RunScores& s, const Pose2& truth, const Pose2& est,
+                            const EvalDefinitions& d) {
+  if (!s.position_error_m.empty() && s.position_error_m.back() < d.success_error_m) return "yaw only";
+  const double e = std::hypot(est.x - truth.x, est.y - truth.y);
+  if (e < 2.0 * d.success_error_m) return "near miss";
+  // A rigid rotation of the true pose about an asset: the same distance from it (within 2 m),
+  // and a heading error equal to the rotation angle (within 0.5 rad). SAD pins the box centre
+  // and leaves exactly this freedom; a rotation by about pi (within 20 deg) is the mirrored twin.
+  long best = -1;
+  double best_fit = 2.0, best_phi = 0.0;
+  for (size_t j = 0; j < scene.assets.size(); ++j) {
+    const Vector3 a = scene.assets[j].pose().translation();
+    const double rt = std::hypot(truth.x - a.x(), truth.y - a.y()), re = std::hypot(est.x - a.x(), est.y - a.y());
+    if (rt < 1.0 || std::abs(re - rt) >= best_fit) continue;
+    const double phi =
+        wrapAngle(std::atan2(est.y - a.y(), est.x - a.x()) - std::atan2(truth.y - a.y(), truth.x - a.x()));
+    if (std::abs(wrapAngle(est.yaw - truth.yaw - phi)) >= 0.5) continue;
+    best = long(j), best_fit = std::abs(re - rt), best_phi = phi;
+  }
+  if (best < 0) return "lost";
+  if (std::abs(wrapAngle(best_phi - kPi)) < degToRad(20.0)) return "mirrored twin";
+  return "rotated about " + scene.assets[size_t(best)].spec.name;
+}
+
 uint64_t evalRunSeed(uint64_t seed, RunMode mode, ObservationSet method, int mission, size_t run, bool sweep) {
   return hashKeys(hashKeys(seed, sweep ? kSweepTag : kMainTag, uint64_t(mode) + 1, uint64_t(method) + 1),
                   uint64_t(mission), uint64_t(run));
@@ -219,9 +219,15 @@ MissionOptions evalJobOptions(const EvalConfig& config, const EvalJob& job) {
         o.detector.center_noise_px *= v;
         o.detector.angle_noise_rad *= v;
         break;
-      case SweepParameter::kMissProbability: o.detector.miss_probability = v; break;
-      case SweepParameter::kWrongRegionProbability: o.place.wrong_region_probability = v; break;
-      case SweepParameter::kParticles: o.particles = size_t(v); break;
+      case SweepParameter::kMissProbability:
+        o.detector.miss_probability = v;
+        break;
+      case SweepParameter::kWrongRegionProbability:
+        o.place.wrong_region_probability = v;
+        break;
+      case SweepParameter::kParticles:
+        o.particles = size_t(v);
+        break;
     }
   }
   // Only the example re-runs need particle clouds; they set their own.
@@ -398,9 +404,10 @@ ShardResult runEvalShard(const EvalConfig& config, const std::vector<const Missi
       if (o.scores.success)
         std::snprintf(tail, sizeof tail, " run %zu: converged after %.0f m", job.run, o.scores.convergence_distance_m);
       else
-        std::snprintf(tail, sizeof tail, " run %zu: FAILED, %s (%.1f m off)", job.run, o.failure.c_str(),
+        std::snprintf(tail, sizeof tail, " run %zu: failed, %s, %.1f m off", job.run, o.failure.c_str(),
                       o.final_position_error_m);
       plot.title = evalMissionName(plan.missions[m]) + " localization, " + evalMethodName(job.method) + tail;
+      plot.width_px = 1300;  // room for the title; the map keeps its aspect
       ExampleFigure e;
       e.mission = m;
       e.failed = kind == 1;
@@ -420,22 +427,22 @@ void writeShard(const ShardResult& s, StagedOutput& out) {
   for (const ExampleFigure& e : s.examples) {
     const std::string file = exampleFileName(s.plan, e);
     writeFileAtomic(out.path(file), e.png);
-    examples.push_back({{"mission", e.mission}, {"failed", e.failed}, {"rank", e.rank}, {"job", e.job}, {"file", file}});
+    examples.push_back(
+        {{"mission", e.mission}, {"failed", e.failed}, {"rank", e.rank}, {"job", e.job}, {"file", file}});
   }
-  const json j = {{"format", "flsim-eval-shard-1"},
-                  {"shard", std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count)},
-                  {"plan", planJson(s.plan)},
-                  {"outcomes", outcomes},
-                  {"examples", examples},
-                  {"render_time_s", s.render_time_s},
-                  {"runs_time_s", s.runs_time_s}};
+  const json j = {
+      {"format", "flsim-eval-shard-1"}, {"shard", std::to_string(s.shard.index) + "/" + std::to_string(s.shard.count)},
+      {"plan", planJson(s.plan)},       {"outcomes", outcomes},
+      {"examples", examples},           {"render_time_s", s.render_time_s},
+      {"runs_time_s", s.runs_time_s}};
   writeFileAtomic(out.path("shard.json"), j.dump(1) + "\n");
 }
 
 ShardResult readShard(const fs::path& dir) {
   const fs::path file = dir / "shard.json";
   std::error_code ec;
-  require(fs::is_regular_file(file, ec), dir.string() + ": not an eval shard (no shard.json; write one with --shard i/N)");
+  require(fs::is_regular_file(file, ec),
+          dir.string() + ": not an eval shard (no shard.json; write one with --shard i/N)");
   json j;
   try {
     j = json::parse(readFile(file));
@@ -478,7 +485,8 @@ EvalResults joinShards(std::vector<ShardResult> shards, const std::vector<std::s
     require(planJson(shards[i].plan) == plan0,
             names[i] + ": was written with another eval config than " + names[0] + " (plans differ)");
     require(seen[size_t(s.index)] < 0, names[i] + ": shard " + std::to_string(s.index) + "/" + std::to_string(n) +
-                                           " given twice (also " + names[size_t(std::max(0, seen[size_t(s.index)]))] + ")");
+                                           " given twice (also " + names[size_t(std::max(0, seen[size_t(s.index)]))] +
+                                           ")");
     seen[size_t(s.index)] = int(i);
   }
   for (int k = 0; k < n; ++k)

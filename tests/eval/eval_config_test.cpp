@@ -79,8 +79,9 @@ run: {particles: 700, detector: {miss_probability: 0.2}}
 
   EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("runz: 3"), "e.yaml:", ""); }).find("e.yaml: runz: unknown key"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("sweep: {partciles: [1]}"), "e.yaml:", ""); })
-                .find("sweep.partciles: unknown key"),
+  EXPECT_NE(errorOf([] {
+              parseEvalConfig(YAML::Load("sweep: {partciles: [1]}"), "e.yaml:", "");
+            }).find("sweep.partciles: unknown key"),
             std::string::npos);
   EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("runs: 0"), "e.yaml:", ""); }).find("runs: must be in [1"),
             std::string::npos);
@@ -88,8 +89,9 @@ run: {particles: 700, detector: {miss_probability: 0.2}}
             std::string::npos);
   EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("missions: [1, 1]"), "e.yaml:", ""); }).find("listed twice"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("definitions: {success_error_m: .nan}"), "e.yaml:", ""); })
-                .find("success_error_m"),
+  EXPECT_NE(errorOf([] {
+              parseEvalConfig(YAML::Load("definitions: {success_error_m: .nan}"), "e.yaml:", "");
+            }).find("success_error_m"),
             std::string::npos);
   EXPECT_NE(errorOf([] {
               parseEvalConfig(YAML::Load("sweep: {enabled: true, miss_probability: [0.5, 1.5]}"), "e.yaml:", "");
@@ -99,9 +101,9 @@ run: {particles: 700, detector: {miss_probability: 0.2}}
               parseEvalConfig(YAML::Load("sweep: {enabled: true, particles: [10.5]}"), "e.yaml:", "");
             }).find("particles"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("run: {pf: {prec: {alpha: 0.5}}}"), "e.yaml:", ""); })
-                .find("alpha"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([] { parseEvalConfig(YAML::Load("run: {pf: {prec: {alpha: 0.5}}}"), "e.yaml:", ""); }).find("alpha"),
+      std::string::npos);
 }
 
 TEST(EvalConfig, ListFlagsParseAndFailClearly) {

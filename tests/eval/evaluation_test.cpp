@@ -13,6 +13,8 @@
 #include <set>
 #include <sstream>
 
+#include <cmath>
+
 #include "../mission/mission_test_util.h"
 #include "flsim/eval/eval_report.h"
 #include "flsim/util/error.h"
@@ -223,6 +225,32 @@ TEST_F(Evaluation, JoinRefusesIncompleteOrMismatchedShards) {
   EXPECT_THROW(readShard(dir_ / "nothing"), Error);
 }
 
+TEST_F(Evaluation, FailureClassesFollowTheFinalPose) {
+  const Scene& scene = a_->scene();
+  const Vector3 w = scene.assets[scene.assetIndex("wellhead")].pose().translation();
+  // The truth 9 m east of the wellhead, heading north; the last sample out of bounds.
+  const Pose2 truth{w.x() + 9.0, w.y(), kPi / 2};
+  RunScores s;
+  s.distance_m = {1.0};
+  s.position_error_m = {5.0};
+  s.yaw_error_rad = {0.0};
+  const EvalDefinitions d;
+  auto rotated = [&](double phi) {  // the truth rigidly rotated by phi about the wellhead
+    return Pose2{w.x() + 9.0 * std::cos(phi), w.y() + 9.0 * std::sin(phi), truth.yaw + phi};
+  };
+  EXPECT_EQ(classifyFailure(scene, s, truth, rotated(kPi), d), "mirrored twin");
+  EXPECT_EQ(classifyFailure(scene, s, truth, rotated(kPi - degToRad(15)), d), "mirrored twin");
+  EXPECT_EQ(classifyFailure(scene, s, truth, rotated(kPi / 2), d), "rotated about wellhead");
+  // Same place on the circle, heading inconsistent with a rotation: lost.
+  Pose2 bad = rotated(kPi / 2);
+  bad.yaw += 1.0;
+  EXPECT_EQ(classifyFailure(scene, s, truth, bad, d), "lost");
+  EXPECT_EQ(classifyFailure(scene, s, truth, Pose2{truth.x + 1.5, truth.y, truth.yaw}, d), "near miss");
+  RunScores yaw = s;
+  yaw.position_error_m = {0.3};
+  EXPECT_EQ(classifyFailure(scene, yaw, truth, Pose2{truth.x, truth.y, truth.yaw + 0.5}, d), "yaw only");
+}
+
 // Hand-made outcomes: the summaries and the sentences follow the numbers.
 EvalResults syntheticResults(size_t sad_m3_successes, size_t prec_failures) {
   EvalResults r;
@@ -281,6 +309,12 @@ TEST(EvalReport, SummariesPoolTheConvergedTailsOfSuccessfulRuns) {
   ASSERT_TRUE(paper.has_value());
   EXPECT_DOUBLE_EQ(paper->accuracy_mean_m, 0.34);
   EXPECT_FALSE(paperTableI(ObservationSet::kSad, 4).has_value());
+  // Wilson 95 % intervals (reference values from the closed form).
+  EXPECT_NEAR(sad.success_ci95_low, 0.1682, 1e-4);
+  EXPECT_NEAR(sad.success_ci95_high, 0.6873, 1e-4);
+  EXPECT_NEAR(wilsonInterval95(0, 10).second, 0.2775, 1e-4);
+  EXPECT_DOUBLE_EQ(wilsonInterval95(10, 10).second, 1.0);
+  EXPECT_NEAR(wilsonInterval95(10, 10).first, 0.7225, 1e-4);
 }
 
 TEST(EvalReport, ExpectedScienceSentencesFollowTheNumbers) {
@@ -288,8 +322,15 @@ TEST(EvalReport, ExpectedScienceSentencesFollowTheNumbers) {
   ASSERT_GE(agree.size(), 2u);
   EXPECT_NE(agree[0].find("5/10 (50 %)"), std::string::npos) << agree[0];
   EXPECT_NE(agree[0].find("expected about half: yes."), std::string::npos) << agree[0];
+  EXPECT_NE(agree[0].find("(95 % interval 24-76 %; paper 50 %, inside it)"), std::string::npos) << agree[0];
   EXPECT_NE(agree[0].find("5 mirrored twin"), std::string::npos) << agree[0];
   EXPECT_NE(agree[1].find("expected success in all runs: yes."), std::string::npos) << agree[1];
+  bool why = false;
+  for (const std::string& f : agree)
+    why |= f.find(
+               "PF-SAD: of its 5 failed localizations, 5 ended on a rigid rotation of the true pose about an asset "
+               "(5 of them the mirrored twin)") != std::string::npos;
+  EXPECT_TRUE(why);
   const auto disagree = expectedScienceFindings(syntheticResults(0, 3));
   EXPECT_NE(disagree[0].find("expected about half: no, fewer."), std::string::npos) << disagree[0];
   EXPECT_NE(disagree[1].find("7/10"), std::string::npos) << disagree[1];

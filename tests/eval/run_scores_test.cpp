@@ -28,7 +28,9 @@ std::vector<StepRecord> records(double length_m, E error, Y yaw) {
 
 TEST(RunScores, SamplesTheFirstFrameAtEveryMetre) {
   // Error = distance of the frame: a sample at mark k must read the frame at k (not k - 0.1).
-  const auto s = scoreRun(records(10.05, [](double d) { return d; }, [](double) { return 0.0; }), EvalDefinitions{});
+  const auto s = scoreRun(records(
+                              10.05, [](double d) { return d; }, [](double) { return 0.0; }),
+                          EvalDefinitions{});
   ASSERT_EQ(s.distance_m.size(), 10u);
   for (size_t k = 0; k < 10; ++k) {
     EXPECT_DOUBLE_EQ(s.distance_m[k], double(k + 1));
@@ -36,7 +38,10 @@ TEST(RunScores, SamplesTheFirstFrameAtEveryMetre) {
   }
   EvalDefinitions two;
   two.sample_spacing_m = 2.0;
-  EXPECT_EQ(scoreRun(records(10.05, [](double d) { return d; }, [](double) { return 0.0; }), two).distance_m.size(),
+  EXPECT_EQ(scoreRun(records(
+                         10.05, [](double d) { return d; }, [](double) { return 0.0; }),
+                     two)
+                .distance_m.size(),
             5u);
 }
 
@@ -61,7 +66,8 @@ TEST(RunScores, AnExcursionMovesConvergencePastItAndOneAtTheEndFails) {
   const RunScores late = scoreRun(records(20.0, err, [](double) { return 0.0; }), EvalDefinitions{});
   ASSERT_TRUE(late.success);
   EXPECT_DOUBLE_EQ(late.convergence_distance_m, 11.0);
-  const RunScores end = scoreRun(records(20.0, [](double d) { return d > 19.5 ? 1.2 : 0.1; }, [](double) { return 0.0; }),
+  const RunScores end = scoreRun(records(
+                                     20.0, [](double d) { return d > 19.5 ? 1.2 : 0.1; }, [](double) { return 0.0; }),
                                  EvalDefinitions{});
   EXPECT_FALSE(end.success);
   EXPECT_EQ(end.convergence_sample, -1);
@@ -70,7 +76,8 @@ TEST(RunScores, AnExcursionMovesConvergencePastItAndOneAtTheEndFails) {
 }
 
 TEST(RunScores, TheYawBoundCountsBothSigns) {
-  const auto steps = records(10.0, [](double) { return 0.1; }, [](double d) { return d > 8.5 ? -0.15 : 0.05; });
+  const auto steps = records(
+      10.0, [](double) { return 0.1; }, [](double d) { return d > 8.5 ? -0.15 : 0.05; });
   EXPECT_FALSE(scoreRun(steps, EvalDefinitions{}).success);
   EvalDefinitions loose;
   loose.success_yaw_rad = 0.2;
@@ -81,7 +88,9 @@ TEST(RunScores, TheYawBoundCountsBothSigns) {
 }
 
 TEST(RunScores, AMissionShorterThanOneSpacingHasNoSamples) {
-  const RunScores s = scoreRun(records(0.95, [](double) { return 0.0; }, [](double) { return 0.0; }), EvalDefinitions{});
+  const RunScores s = scoreRun(records(
+                                   0.95, [](double) { return 0.0; }, [](double) { return 0.0; }),
+                               EvalDefinitions{});
   EXPECT_TRUE(s.distance_m.empty());
   EXPECT_FALSE(s.success);
   EXPECT_FALSE(scoreRun({}, EvalDefinitions{}).success);

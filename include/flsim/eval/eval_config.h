@@ -59,7 +59,7 @@ struct SweepConfig {
 struct EvalConfig {
   std::vector<int> missions{1, 2, 3};  // the paper's mission numbers; mission N is <missions_dir>/missionN.yaml
   std::string missions_dir{"scenes"};
-  std::string sonar_path;              // empty = Tritech Gemini 720i defaults
+  std::string sonar_path;  // empty = Tritech Gemini 720i defaults
   std::vector<RunMode> modes{RunMode::kLocalization, RunMode::kTracking};
   std::vector<ObservationSet> methods{ObservationSet::kSad, ObservationSet::kSadPrec};
   size_t runs{10};  // M runs per (mode, method, mission), >= 1

@@ -19,7 +19,8 @@ namespace flsim {
 /// The figures of one cell (mode, method, mission) over its runs.
 struct CellSummary {
   size_t runs{0}, successes{0};
-  double success_rate{0.0};  // [0, 1]
+  double success_rate{0.0};                              // [0, 1]
+  double success_ci95_low{0.0}, success_ci95_high{1.0};  // Wilson score interval of the rate (binomial)
   // Accuracy: mean and std of the position error over every sample from convergence on, pooled
   // over the successful runs (nullopt when none succeeded).
   std::optional<double> accuracy_mean_m, accuracy_std_m;
@@ -35,6 +36,9 @@ struct CellSummary {
 /// no such cell. Sweep runs: pass the parameter and value index.
 std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, ObservationSet method, size_t mission,
                                          int sweep_parameter = -1, size_t sweep_value = 0);
+
+/// The 95 % Wilson score interval [low, high] of a success rate of `successes` in `runs` > 0.
+std::pair<double, double> wilsonInterval95(size_t successes, size_t runs);
 
 /// The paper's Table I (localization) for mission 1-3: success rate [0, 1], accuracy mean and
 /// std [m]; nullopt for other missions.

@@ -24,20 +24,20 @@ struct EvalJob {
   size_t index{0};  // position in the plan: fixes the order of every output
   RunMode mode{RunMode::kLocalization};
   ObservationSet method{ObservationSet::kSad};
-  size_t mission{0};         // index into EvalPlan::missions
-  size_t run{0};             // 0 .. runs - 1 of its cell
-  int sweep_parameter{-1};   // -1: the main table; else a SweepParameter
-  size_t sweep_value{0};     // index into that parameter's values
+  size_t mission{0};        // index into EvalPlan::missions
+  size_t run{0};            // 0 .. runs - 1 of its cell
+  int sweep_parameter{-1};  // -1: the main table; else a SweepParameter
+  size_t sweep_value{0};    // index into that parameter's values
   uint64_t seed{0};
 };
 
 /// Everything that fixes the runs and the report, without the missions themselves: the shards
 /// of one evaluation must have equal plans (planJson), and the report is written from it.
 struct EvalPlan {
-  std::vector<int> missions;             // numbers (1, 2, 3: the paper's)
+  std::vector<int> missions;  // numbers (1, 2, 3: the paper's)
   std::vector<std::string> mission_files;
-  std::vector<double> mission_distance_m;  // [m] ground-truth path length
-  std::vector<double> mission_duration_s;  // [s]
+  std::vector<double> mission_distance_m;                // [m] ground-truth path length
+  std::vector<double> mission_duration_s;                // [s]
   std::vector<std::vector<std::string>> mission_assets;  // asset names, for the failure classes
   std::vector<RunMode> modes;
   std::vector<ObservationSet> methods;
@@ -81,13 +81,21 @@ struct RunOutcome {
   double wall_time_s{0.0};  // [s] timing only: never in results.json or runs.csv
 };
 
+/// Why a failed run failed (docs/eval.md "Failure classes"), first match: "yaw only" (the last
+/// sample is within the position bound), "near miss" (final error < 2 x the bound), "mirrored
+/// twin" (the final estimate is the true pose rotated by pi +- 20 deg about an asset: same
+/// distance within 2 m, heading error = rotation within 0.5 rad), "rotated about <asset>" (the
+/// same rigid rotation by another angle), "lost".
+std::string classifyFailure(const Scene& scene, const RunScores& scores, const Pose2& truth, const Pose2& estimate,
+                            const EvalDefinitions& definitions);
+
 /// A localization map plot kept as a candidate for the report's example figures.
 struct ExampleFigure {
   size_t mission{0};
   bool failed{false};  // false: the converging example; true: a failed run
   long rank{0};        // preference (lower first), then job index: the join keeps the minimum
   size_t job{0};
-  std::string png;     // encoded PNG
+  std::string png;  // encoded PNG
 };
 
 /// The runs of one shard.
