@@ -222,7 +222,7 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
     st.ess = stats.ess;
     st.resampled = stats.resampled;
     st.particles = stats.particles;
-    st.injected = stats.injected;
+    st.injected = stats.injected + stats.reset_injected;
     st.clusters = estimate.clusters;
     st.top_mode_weight = estimate.modes.empty() ? 0.0 : estimate.modes.front().weight;
     st.detections = int(detections.size());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "flsim/labels/place_region.h"
 #include "flsim/pf/pf_math.h"
@@ -33,9 +34,9 @@ double sadOutOfViewDistance(const ProjectionModel& pm, const ObbMeasurement& d, 
   return eta * d2 + 1.0;
 }
 
-double sadDistance(const Obb& predicted, const ObbMeasurement& d, double eta, double out_of_view) {
-  if (!predicted.in_view) return out_of_view;
-  return eta * (predicted.center - d.center_px).squaredNorm() + std::abs(std::sin(predicted.angle - d.angle_rad));
+double sadDistance(const Obb& predicted, const ObbMeasurement& d, double eta, double out_of_view, double cap) {
+  if (!predicted.in_view) return std::min(out_of_view, cap);
+  return std::min(cap, eta * (predicted.center - d.center_px).squaredNorm() + std::abs(std::sin(predicted.angle - d.angle_rad)));
 }
 
 void ObservationScratch::prepare(const ParticleSet& p) {
@@ -57,6 +58,7 @@ struct SadTerm {
   double cd, sd;  // cos, sin of the detection angle
   double eta;
   double out_of_view;
+  double cap;  // SadParams::cap(), +inf when off
 };
 
 inline double sadParticle(const ProjectionModel& pm, const Se2Mount& m, const Se2Asset& a, const SadTerm& t, double x,
@@ -68,16 +70,28 @@ inline double sadParticle(const ProjectionModel& pm, const Se2Mount& m, const Se
   // direction, and so is this.
   const double ang = n2 > 0.0 ? std::abs(pr.dv * t.cd - pr.du * t.sd) / std::sqrt(n2 > 0.0 ? n2 : 1.0) : std::abs(t.sd);
   const double d = t.eta * (eu * eu + ev * ev) + ang;
-  return pr.in_view ? d : t.out_of_view;
+  return std::min(pr.in_view ? d : t.out_of_view, t.cap);
 }
 
+// log sum_i exp(l_i) of n values, stable for values far below -745.
+double logSumExpN(const double* l, size_t n) {
+  double mx = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) mx = std::max(mx, l[i]);
+  double sum = 0.0;
+  for (size_t i = 0; i < n; ++i) sum += std::exp(l[i] - mx);
+  return mx + std::log(sum);
+}
+
+// With `explained` non-null, also appends for each used detection log(sum_i w_i e^-d_i / sum_i w_i)
+// (the weights before that detection); that costs two more passes, so only sensor resetting asks.
 int sadPass(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z, ParticleSet& p,
-            ObservationScratch& sc) {
+            ObservationScratch& sc, std::vector<double>* explained = nullptr) {
   // Local copies of the constants: the compiler then knows the weight stores cannot change
   // them, keeps them in registers and vectorises the particle loops.
   const ProjectionModel pm = model.projection();
   const Se2Mount m = model.se2Mount();
   const double eta = model.params().sad.eta;
+  const double cap = model.params().sad.cap();
   const size_t n = p.size();
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -95,8 +109,9 @@ int sadPass(const PfModel& model, const std::vector<ObbMeasurement>& detections,
                     std::cos(d.angle_rad),
                     std::sin(d.angle_rad),
                     eta,
-                    sadOutOfViewDistance(pm, d, eta)};
-    if (candidates.size() == 1) {
+                    sadOutOfViewDistance(pm, d, eta),
+                    cap};
+    if (candidates.size() == 1 && !explained) {
       const Se2Asset a = model.se2Assets()[size_t(candidates[0])];
       for (size_t i = 0; i < n; ++i) logw[i] -= sadParticle(pm, m, a, t, x[i], y[i], z, c[i], s[i]);
       continue;
@@ -109,6 +124,13 @@ int sadPass(const PfModel& model, const std::vector<ObbMeasurement>& detections,
       } else {
         for (size_t i = 0; i < n; ++i) best[i] = std::min(best[i], sadParticle(pm, m, a, t, x[i], y[i], z, c[i], s[i]));
       }
+    }
+    if (explained) {
+      const double before = logSumExpN(logw, n);
+      for (size_t i = 0; i < n; ++i) best[i] = logw[i] - best[i];
+      explained->push_back(logSumExpN(best, n) - before);
+      for (size_t i = 0; i < n; ++i) logw[i] = best[i];
+      continue;
     }
     for (size_t i = 0; i < n; ++i) logw[i] -= best[i];
   }
@@ -154,6 +176,14 @@ int observeSad(const PfModel& model, const std::vector<ObbMeasurement>& detectio
   if (detections.empty()) return 0;
   scratch.prepare(p);
   return sadPass(model, detections, z_m, p, scratch);
+}
+
+int observeSadExplained(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z_m,
+                        ParticleSet& p, ObservationScratch& scratch, std::vector<double>& log_explained) {
+  log_explained.clear();
+  if (detections.empty()) return 0;
+  scratch.prepare(p);
+  return sadPass(model, detections, z_m, p, scratch, &log_explained);
 }
 
 bool observePrec(const PfModel& model, int region_class, ParticleSet& p, ObservationScratch& scratch) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flsim/pf/detection_proposal.h"
 #include "flsim/util/error.h"
 
 namespace flsim {
@@ -17,6 +18,15 @@ double logEma(double log_avg, double log_x, double a) {
   return m + std::log(std::exp(p - m) + std::exp(q - m));
 }
 
+// log sum_i exp(l_i), stable for log weights far below -745.
+double logSumExp(const std::vector<double>& l) {
+  double mx = -std::numeric_limits<double>::infinity();
+  for (double v : l) mx = std::max(mx, v);
+  double sum = 0.0;
+  for (double v : l) sum += std::exp(v - mx);
+  return mx + std::log(sum);
+}
+
 }  // namespace
 
 PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& increment, const PfObservation& obs,
@@ -27,8 +37,29 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
   PfUpdateStats stats;
 
   predict(params.motion, increment, p, state.rng);
-  stats.detections_used =
-      observe(model, obs.detections, obs.z_m, obs.region_class, p, state.observation_scratch, &stats.prec_applied);
+  const SensorResetParams& sr = params.sensor_reset;
+  if (sr.enabled) {
+    // How well the cloud explains what is seen (SensorResetParams): SAD alone first, then the
+    // share of the weight inside the recognised region, from the log-sums around PRec:
+    // e^(L1 - L0) = 1 + (alpha - 1) mass.
+    stats.detections_used =
+        observeSadExplained(model, obs.detections, obs.z_m, p, state.observation_scratch, state.log_explained);
+    double m = stats.detections_used > 0
+                   ? std::exp(*std::max_element(state.log_explained.begin(), state.log_explained.end()))
+                   : 1.0;
+    if (obs.region_class > 0) {
+      const double l0 = logSumExp(p.logw);
+      stats.prec_applied = observePrec(model, obs.region_class, p, state.observation_scratch);
+      const double mass = (std::exp(logSumExp(p.logw) - l0) - 1.0) / (params.prec.alpha - 1.0);
+      m *= std::clamp(mass, 0.0, 1.0);
+    }
+    state.reset_explained = (1.0 - sr.smoothing) * state.reset_explained + sr.smoothing * m;
+    if (stats.detections_used > 0)
+      stats.reset_fraction = sr.max_fraction * std::max(0.0, 1.0 - state.reset_explained / sr.likelihood_threshold);
+  } else {
+    stats.detections_used =
+        observe(model, obs.detections, obs.z_m, obs.region_class, p, state.observation_scratch, &stats.prec_applied);
+  }
 
   // The weights were normalised before this update, so the log-sum after weighing is the log
   // of the mean likelihood.
@@ -43,7 +74,9 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
   }
   stats.ess = effectiveSampleSize(state.w);
 
-  if (force_resample || stats.ess < params.resample.ess_threshold * double(p.size())) {
+  // Sensor resetting resamples whenever it injects: a cloud that explains nothing can have
+  // uniform weights (every particle out of view), so the ESS alone would never trigger it.
+  if (force_resample || stats.ess < params.resample.ess_threshold * double(p.size()) || stats.reset_fraction > 0.0) {
     if (params.recovery.enabled && !std::isnan(state.log_w_slow))
       stats.inject_probability = std::max(0.0, 1.0 - std::exp(state.log_w_fast - state.log_w_slow));
     state.orbit_centres.clear();
@@ -62,6 +95,8 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
       state.log_w_slow = std::numeric_limits<double>::quiet_NaN();
       state.log_w_fast = std::numeric_limits<double>::quiet_NaN();
     }
+    if (stats.reset_fraction > 0.0)
+      stats.reset_injected = injectFromDetections(model, obs.detections, obs.z_m, stats.reset_fraction, p, state.rng);
     state.w.assign(p.size(), 1.0 / double(p.size()));
   }
   stats.particles = p.size();

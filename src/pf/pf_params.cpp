@@ -1,6 +1,7 @@
 #include "flsim/pf/pf_params.h"
 
 #include <cmath>
+#include <limits>
 
 #include "flsim/util/error.h"
 
@@ -25,8 +26,14 @@ void MotionNoise::validate(const std::string& where) const {
   finiteNonNegative(min_rotation_std_rad, where, "min_rotation_std_rad");
 }
 
+double SadParams::cap() const {
+  return outlier_distance > 0.0 ? outlier_distance : std::numeric_limits<double>::infinity();
+}
+
 void SadParams::validate(const std::string& where) const {
   finitePositive(eta, where, "eta");
+  require(std::isfinite(outlier_distance) && outlier_distance >= 0.0,
+          where + ".outlier_distance: must be a finite number >= 0 (0 = off), got " + formatNumber(outlier_distance));
 }
 
 void PrecParams::validate(const std::string& where) const {
@@ -55,6 +62,19 @@ void OrbitParams::validate(const std::string& where) const {
           where + ".fraction: must be in [0, 1), got " + formatNumber(fraction));
 }
 
+void SensorResetParams::validate(const std::string& where) const {
+  require(std::isfinite(likelihood_threshold) && likelihood_threshold > 0.0 && likelihood_threshold <= 1.0,
+          where + ".likelihood_threshold: must be in (0, 1], got " + formatNumber(likelihood_threshold));
+  require(std::isfinite(smoothing) && smoothing > 0.0 && smoothing <= 1.0,
+          where + ".smoothing: must be in (0, 1], got " + formatNumber(smoothing));
+  require(std::isfinite(max_fraction) && max_fraction > 0.0 && max_fraction <= 1.0,
+          where + ".max_fraction: must be in (0, 1], got " + formatNumber(max_fraction));
+  require(std::isfinite(center_std_px) && center_std_px >= 0.0,
+          where + ".center_std_px: must be a finite number >= 0, got " + formatNumber(center_std_px));
+  require(std::isfinite(angle_std_rad) && angle_std_rad >= 0.0,
+          where + ".angle_std_rad: must be a finite number >= 0, got " + formatNumber(angle_std_rad));
+}
+
 void KldParams::validate(const std::string& where) const {
   finitePositive(bin_xy_m, where, "bin_xy_m");
   finitePositive(bin_yaw_rad, where, "bin_yaw_rad");
@@ -80,6 +100,7 @@ void PfParams::validate(const std::string& where) const {
   resample.validate(where + ".resample");
   if (recovery.enabled) recovery.validate(where + ".recovery");
   orbit.validate(where + ".orbit");
+  sensor_reset.validate(where + ".sensor_reset");
   if (kld.enabled) kld.validate(where + ".kld");
   estimate.validate(where + ".estimate");
 }

@@ -36,6 +36,7 @@ PfParams parsePfParams(const YAML::Node& node, const std::string& where, bool* r
   if (m.has("sad")) {
     YamlMap s(m.child("sad"), m.where("sad"));
     p.sad.eta = s.number("eta", p.sad.eta);
+    p.sad.outlier_distance = s.number("outlier_distance", p.sad.outlier_distance);
     s.finish();
   }
   if (m.has("prec")) {
@@ -69,6 +70,18 @@ PfParams parsePfParams(const YAML::Node& node, const std::string& where, bool* r
     YamlMap s(m.child("orbit"), m.where("orbit"));
     p.orbit.fraction = s.number("fraction", p.orbit.fraction);
     s.finish();
+  }
+  if (m.has("sensor_reset")) {
+    YamlMap s(m.child("sensor_reset"), m.where("sensor_reset"));
+    SensorResetParams& r = p.sensor_reset;
+    r.enabled = s.boolean("enabled", r.enabled);
+    r.likelihood_threshold = s.number("likelihood_threshold", r.likelihood_threshold);
+    r.smoothing = s.number("smoothing", r.smoothing);
+    r.max_fraction = s.number("max_fraction", r.max_fraction);
+    r.center_std_px = s.number("center_std_px", r.center_std_px);
+    r.angle_std_rad = degKey(s, "angle_std_deg", r.angle_std_rad);
+    s.finish();
+    r.validate(m.where("sensor_reset"));
   }
   if (m.has("kld")) {
     YamlMap s(m.child("kld"), m.where("kld"));

@@ -35,7 +35,7 @@ struct StepRecord {
   double ess{0.0};                  // effective sample size before resampling
   bool resampled{false};
   size_t particles{0};
-  size_t injected{0};           // recovery particles this update
+  size_t injected{0};           // particles replaced this update (recovery or sensor resetting)
   size_t clusters{0};           // modes found by the estimate
   double top_mode_weight{0.0};  // [0, 1]
   int detections{0};            // boxes from the detector

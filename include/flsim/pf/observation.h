@@ -10,6 +10,7 @@
 //     asset has are ignored.
 //   PRec (Algorithm 2): particles whose sonar lies in the recognised region get
 //     logw += log(alpha).
+#include <limits>
 #include <vector>
 
 #include "flsim/pf/particle_set.h"
@@ -35,7 +36,9 @@ double sadOutOfViewDistance(const ProjectionModel& projection, const ObbMeasurem
 
 /// Reference SAD distance of one predicted OBB (from projectObb) against a detection; the fast
 /// particle loop equals it to ~1e-12.
-double sadDistance(const Obb& predicted, const ObbMeasurement& detection, double eta, double out_of_view_distance);
+/// `cap` is SadParams::cap() (+inf: the paper's distance).
+double sadDistance(const Obb& predicted, const ObbMeasurement& detection, double eta, double out_of_view_distance,
+                   double cap = std::numeric_limits<double>::infinity());
 
 /// Per-call scratch of the observation loops (grown once, then reused without allocation).
 struct ObservationScratch {
@@ -49,6 +52,13 @@ struct ObservationScratch {
 int observeSad(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z_m, ParticleSet& particles,
                ObservationScratch& scratch);
 
+/// observeSad that also reports, for each used detection j in order, how well the cloud
+/// explained it: log(sum_i w_i exp(-dist_ij) / sum_i w_i), w the weights before detection j
+/// (after the detections before it: sequential Bayes). 0 = every particle predicts the box
+/// exactly; the true pose under the default detector noise gives about log 0.9. Two more passes
+/// per detection than observeSad (sensor resetting uses it). Same weights as observeSad to ~1e-15.
+int observeSadExplained(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z_m,
+                        ParticleSet& particles, ObservationScratch& scratch, std::vector<double>& log_explained);
 /// PRec update with region class `region_class` (regionClassId, 0 = none: no change). Throws
 /// Error for a class naming an asset the map lacks. Returns true when weights changed.
 bool observePrec(const PfModel& model, int region_class, ParticleSet& particles, ObservationScratch& scratch);

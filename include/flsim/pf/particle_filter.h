@@ -30,6 +30,10 @@ struct PfState {
   double log_w_slow{std::numeric_limits<double>::quiet_NaN()};
   double log_w_fast{std::numeric_limits<double>::quiet_NaN()};
 
+  // Sensor resetting: exponential average of how well the cloud explains its detections
+  // (starts at 1: explained), and scratch.
+  double reset_explained{1.0};
+  std::vector<double> log_explained;
   explicit PfState(uint64_t seed = 1) : rng(seed) {}
 };
 
@@ -52,6 +56,8 @@ struct PfUpdateStats {
   double inject_probability{0.0};  // recovery: max(0, 1 - w_fast / w_slow) at this update
   size_t injected{0};
   size_t orbited{0};    // particles moved by orbit moves
+  double reset_fraction{0.0};  // sensor resetting: share of particles to replace at this update
+  size_t reset_injected{0};    // particles replaced by poses drawn from the detections
   size_t particles{0};  // N after the update
 };
 

@@ -40,7 +40,17 @@ struct SadParams {
   // one that tells apart poses rotated about the asset (docs/pf.md), which favours this end of
   // the range; 3 px alone would give 0.003.
   double eta{0.001};
+  // [-] Outlier cap (beyond the paper; 0 = off, Eq. 6 as is): each detection's distance is
+  // min(dist, outlier_distance), i.e. the likelihood mixes exp(-dist) with a floor
+  // exp(-outlier_distance) for boxes the pose cannot explain (a false positive, a confused
+  // class), as the "random measurement" component of a beam model does. Without it one false
+  // positive in the middle of the fan costs every particle that cannot explain it
+  // eta d_edge^2 + 1 ~ 40 log units, so a single stray particle that happens to explain it takes
+  // all the weight. 3 (a floor of 5 %) bounds what one stray box can do to a factor of 20.
+  double outlier_distance{0.0};
 
+  /// The cap as the particle loop uses it: +inf when off.
+  double cap() const;
   void validate(const std::string& where) const;
 };
 
@@ -99,6 +109,35 @@ struct OrbitParams {
   void validate(const std::string& where) const;
 };
 
+/// Sensor resetting (Lenser & Veloso 2000) with the detection as proposal (the dual proposal of
+/// Thrun, Fox & Burgard's Mixture-MCL); beyond the paper, off by default. At every update, m
+/// says how well the cloud explains the observations: the mean SAD likelihood sum_i w_i
+/// exp(-dist_ij) of its best-explained detection j (observeSadExplained; an unexplained box
+/// beside an explained one is a false positive, not a lost filter; 1 when nothing is detected),
+/// times the share of the weight inside the recognised PRec region (1 without one). s is its
+/// exponential average over the updates (s starts at 1). A cloud on the true pose explains the
+/// default detector's boxes with m ~ 0.93 (eta 18 px^2 + E|sin 4 deg|); a cloud that is merely
+/// near (1 m, 20 deg off) with m ~ 0.5. When s < likelihood_threshold the filter has kept
+/// failing to explain what it sees (isolated false positives or wrong regions do not do it:
+/// two in a row take s from 0.93 to 0.76), and at each update with detections a share
+/// max_fraction (1 - s / likelihood_threshold) of the particles is replaced by poses drawn from
+/// the detections themselves (detection_proposal.h): a detection and a candidate asset of its
+/// class uniformly, the box centre and angle perturbed by the proposal noise, either root of
+/// the half-turn ambiguity. SAD and PRec then weigh the new poses like any other. A lost filter
+/// (localization from a 100 m disc: ~0.05 particles start within the SAD likelihood's width of
+/// the true pose) thereby puts particles on every pose that explains the detections within
+/// three frames instead of hoping one was drawn nearby, and a filter locked on the mirrored twin
+/// is reset by PRec's disagreement; a tracking filter explains its detections (m ~ 0.9 with the
+/// default detector noise) and injects nothing.
+struct SensorResetParams {
+  bool enabled{false};
+  double likelihood_threshold{0.75};    // [-] in (0, 1]: of the smoothed likelihood s
+  double smoothing{0.1};                // [-] in (0, 1]: s <- (1 - a) s + a m at each update
+  double max_fraction{0.3};             // [-] in (0, 1]: share replaced when s = 0
+  double center_std_px{5.0};            // [px] >= 0, proposal noise of the box centre, per axis
+  double angle_std_rad{degToRad(5.0)};  // [rad] >= 0, proposal noise of the box angle
+  void validate(const std::string& where) const;
+};
 /// KLD-adaptive particle count (Fox 2003, as nav2 AMCL): at resampling, particles are drawn
 /// until their number reaches the KLD bound for the number k of occupied (x, y, yaw) bins,
 /// between min_particles and max_particles. Off by default (fixed N as in the paper).
@@ -133,6 +172,7 @@ struct PfParams {
   ResampleParams resample;
   RecoveryParams recovery;
   OrbitParams orbit;
+  SensorResetParams sensor_reset;
   KldParams kld;
   EstimateParams estimate;
 
