@@ -35,7 +35,7 @@ void printTable(const EvalResults& r) {
   const EvalPlan& p = r.plan;
   for (RunMode mode : p.modes) {
     std::printf("  %s:\n", runModeName(mode));
-    for (ObservationSet method : p.methods) {
+    for (EvalMethod method : p.methods) {
       std::printf("    %-12s", evalMethodName(method));
       for (size_t m = 0; m < p.missions.size(); ++m) {
         const CellSummary c = *summarizeCell(r, mode, method, m);

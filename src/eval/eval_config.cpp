@@ -63,15 +63,39 @@ std::vector<std::string> stringList(YamlMap& m, const std::string& key) {
 
 }  // namespace
 
-const char* evalMethodName(ObservationSet method) {
-  return method == ObservationSet::kSad ? "PF-SAD" : "PF-SAD+PRec";
+const char* evalMethodName(EvalMethod method) {
+  switch (method) {
+    case EvalMethod::kSad:
+      return "PF-SAD";
+    case EvalMethod::kSadPrec:
+      return "PF-SAD+PRec";
+    case EvalMethod::kSadSr:
+      return "PF-SAD+SR";
+    case EvalMethod::kSadPrecSr:
+      return "PF-SAD+PRec+SR";
+  }
+  return "?";
 }
 
-ObservationSet parseEvalMethod(const std::string& text, const std::string& what) {
+ObservationSet methodObservations(EvalMethod method) {
+  return method == EvalMethod::kSad || method == EvalMethod::kSadSr ? ObservationSet::kSad : ObservationSet::kSadPrec;
+}
+
+bool methodResets(EvalMethod method) {
+  return method == EvalMethod::kSadSr || method == EvalMethod::kSadPrecSr;
+}
+
+EvalMethod paperMethod(EvalMethod method) {
+  return methodObservations(method) == ObservationSet::kSad ? EvalMethod::kSad : EvalMethod::kSadPrec;
+}
+
+EvalMethod parseEvalMethod(const std::string& text, const std::string& what) {
   const std::string t = lower(trim(text));
-  if (t == "pf-sad" || t == "sad") return ObservationSet::kSad;
-  if (t == "pf-sad+prec" || t == "pf-(sad+prec)" || t == "sad+prec") return ObservationSet::kSadPrec;
-  throw Error(what + ": unknown method '" + text + "' (PF-SAD or PF-SAD+PRec)");
+  if (t == "pf-sad" || t == "sad") return EvalMethod::kSad;
+  if (t == "pf-sad+prec" || t == "pf-(sad+prec)" || t == "sad+prec") return EvalMethod::kSadPrec;
+  if (t == "pf-sad+sr" || t == "sad+sr") return EvalMethod::kSadSr;
+  if (t == "pf-sad+prec+sr" || t == "pf-(sad+prec)+sr" || t == "sad+prec+sr") return EvalMethod::kSadPrecSr;
+  throw Error(what + ": unknown method '" + text + "' (PF-SAD, PF-SAD+PRec, PF-SAD+SR or PF-SAD+PRec+SR)");
 }
 
 void EvalDefinitions::validate(const std::string& where) const {
@@ -129,6 +153,7 @@ std::vector<double>& SweepConfig::values(SweepParameter p) {
 
 void SweepConfig::validate(const std::string& where, const MissionOptions& base) const {
   require(runs >= 1 && runs <= 100000, where + ".runs: must be in [1, 100000], got " + std::to_string(runs));
+  require(!methods.empty(), where + ".methods: empty list");
   for (int k = 0; k < kNumSweepParameters; ++k) {
     const SweepParameter p = SweepParameter(k);
     const std::string w = where + "." + sweepParameterName(p);
@@ -202,8 +227,8 @@ std::vector<RunMode> parseModeList(const std::string& text, const std::string& w
   return out;
 }
 
-std::vector<ObservationSet> parseMethodList(const std::string& text, const std::string& what) {
-  std::vector<ObservationSet> out;
+std::vector<EvalMethod> parseMethodList(const std::string& text, const std::string& what) {
+  std::vector<EvalMethod> out;
   for (const std::string& item : splitList(text, what)) out.push_back(parseEvalMethod(item, what));
   noDuplicates(out, what);
   return out;
@@ -250,6 +275,11 @@ EvalConfig parseEvalConfig(const YAML::Node& root, const std::string& where, con
     c.sweep.enabled = s.boolean("enabled", c.sweep.enabled);
     if (s.has("mode")) c.sweep.mode = parseRunMode(s.string("mode"), s.where("mode"));
     c.sweep.runs = size_t(s.integer("runs", long(c.sweep.runs)));
+    if (s.has("methods")) {
+      c.sweep.methods.clear();
+      for (const std::string& v : stringList(s, "methods")) c.sweep.methods.push_back(parseEvalMethod(v, s.where("methods")));
+      noDuplicates(c.sweep.methods, s.where("methods"));
+    }
     for (int k = 0; k < kNumSweepParameters; ++k) {
       const SweepParameter p = SweepParameter(k);
       if (s.has(sweepParameterName(p))) c.sweep.values(p) = s.numbers(sweepParameterName(p));

@@ -46,7 +46,7 @@ double median(std::vector<double> v) {
 bool hasMode(const EvalPlan& p, RunMode m) {
   return std::find(p.modes.begin(), p.modes.end(), m) != p.modes.end();
 }
-bool hasMethod(const EvalPlan& p, ObservationSet m) {
+bool hasMethod(const EvalPlan& p, EvalMethod m) {
   return std::find(p.methods.begin(), p.methods.end(), m) != p.methods.end();
 }
 long missionIndex(const EvalPlan& p, int number) {
@@ -92,7 +92,7 @@ json cellJson(const CellSummary& c) {
 }
 
 // Mean success rate over the plan's missions of one sweep point and method.
-double sweepMeanRate(const EvalResults& r, ObservationSet method, SweepParameter p, size_t v) {
+double sweepMeanRate(const EvalResults& r, EvalMethod method, SweepParameter p, size_t v) {
   double sum = 0.0;
   for (size_t m = 0; m < r.plan.missions.size(); ++m)
     sum += summarizeCell(r, r.plan.sweep.mode, method, m, int(p), v)->success_rate;
@@ -101,7 +101,7 @@ double sweepMeanRate(const EvalResults& r, ObservationSet method, SweepParameter
 
 // Where the method breaks along parameter p: walking from the easy end to the hard end (larger
 // noise, misses, confusion; fewer particles), the first value with a mean success rate < 50 %.
-std::string breakSentence(const EvalResults& r, ObservationSet method, SweepParameter p) {
+std::string breakSentence(const EvalResults& r, EvalMethod method, SweepParameter p) {
   const std::vector<double>& values = r.plan.sweep.values(p);
   std::vector<size_t> order(values.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -136,15 +136,15 @@ std::pair<double, double> wilsonInterval95(size_t successes, size_t runs) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-std::optional<PaperCell> paperTableI(ObservationSet method, int mission) {
+std::optional<PaperCell> paperTableI(EvalMethod method, int mission) {
   // ../shared/ANCHORS.md, Table I of the paper.
   static const PaperCell kSad[3] = {{0.9, 0.49, 0.69}, {0.8, 0.73, 0.75}, {0.5, 4.95, 4.84}};
   static const PaperCell kPrec[3] = {{1.0, 0.18, 0.02}, {1.0, 0.24, 0.004}, {1.0, 0.34, 0.023}};
-  if (mission < 1 || mission > 3) return std::nullopt;
-  return method == ObservationSet::kSad ? kSad[mission - 1] : kPrec[mission - 1];
+  if (mission < 1 || mission > 3 || methodResets(method)) return std::nullopt;
+  return method == EvalMethod::kSad ? kSad[mission - 1] : kPrec[mission - 1];
 }
 
-std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, ObservationSet method, size_t mission,
+std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, EvalMethod method, size_t mission,
                                          int sweep_parameter, size_t sweep_value) {
   CellSummary c;
   std::vector<double> tail, conv, finals;
@@ -218,18 +218,20 @@ std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, Obs
   return c;
 }
 
-std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
-  std::vector<std::string> out;
+namespace {
+
+// The expected science for one pair of methods (PF-SAD, PF-SAD+PRec with the same
+// filter): PF-SAD about half on mission 3, PF-SAD+PRec every run.
+void pairFindings(const EvalResults& r, EvalMethod sad_method, EvalMethod prec_method, std::vector<std::string>& out) {
   const EvalPlan& p = r.plan;
-  if (!hasMode(p, RunMode::kLocalization) || !hasMethod(p, ObservationSet::kSad) ||
-      !hasMethod(p, ObservationSet::kSadPrec))
-    return out;
+  if (!hasMethod(p, sad_method) || !hasMethod(p, prec_method)) return;
+  const std::string sad_name = evalMethodName(sad_method), prec_name = evalMethodName(prec_method);
   const long m3 = missionIndex(p, 3);
   if (m3 >= 0) {
-    const CellSummary sad = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSad, size_t(m3));
+    const CellSummary sad = *summarizeCell(r, RunMode::kLocalization, sad_method, size_t(m3));
     const bool half = sad.success_rate >= 0.3 && sad.success_rate <= 0.7;
     const bool paper_inside = sad.success_ci95_low <= 0.5 && 0.5 <= sad.success_ci95_high;
-    std::string s = "Mission 3, PF-SAD: " + rateText(sad) + " successful localizations (95 % interval " +
+    std::string s = "Mission 3, " + sad_name + ": " + rateText(sad) + " successful localizations (95 % interval " +
                     fmt("%.0f", 100 * sad.success_ci95_low) + "-" + fmt("%.0f", 100 * sad.success_ci95_high) +
                     " %; paper 50 %, " + (paper_inside ? "inside" : "outside") + " it); expected about half: " +
                     (half ? "yes." : (sad.success_rate < 0.3 ? "no, fewer." : "no, more."));
@@ -248,18 +250,42 @@ std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
   size_t all = 0, cells = 0;
   std::string list;
   for (size_t m = 0; m < p.missions.size(); ++m) {
-    const CellSummary c = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSadPrec, m);
+    const CellSummary c = *summarizeCell(r, RunMode::kLocalization, prec_method, m);
     ++cells;
     all += c.successes == c.runs;
     if (!list.empty()) list += ", ";
     list += evalMissionName(p.missions[m]) + " " + rateText(c);
   }
-  out.push_back("PF-SAD+PRec: " + list + "; expected success in all runs: " +
+  out.push_back(prec_name + ": " + list + "; expected success in all runs: " +
                 (all == cells ? "yes."
                               : "no, in " + std::to_string(cells - all) + " of " + std::to_string(cells) +
                                     " missions some runs failed."));
+}
+
+}  // namespace
+
+std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
+  std::vector<std::string> out;
+  const EvalPlan& p = r.plan;
+  if (!hasMode(p, RunMode::kLocalization)) return out;
+  pairFindings(r, EvalMethod::kSad, EvalMethod::kSadPrec, out);
+  pairFindings(r, EvalMethod::kSadSr, EvalMethod::kSadPrecSr, out);
+  // What flsim's filter additions change, method by method (paired runs: same seeds).
+  for (EvalMethod sr : {EvalMethod::kSadSr, EvalMethod::kSadPrecSr}) {
+    const EvalMethod base = paperMethod(sr);
+    if (!hasMethod(p, sr) || !hasMethod(p, base)) continue;
+    std::string list;
+    for (size_t m = 0; m < p.missions.size(); ++m) {
+      const CellSummary a = *summarizeCell(r, RunMode::kLocalization, base, m);
+      const CellSummary b = *summarizeCell(r, RunMode::kLocalization, sr, m);
+      if (!list.empty()) list += ", ";
+      list += evalMissionName(p.missions[m]) + " " + pct(a.success_rate) + " -> " + pct(b.success_rate);
+    }
+    out.push_back(std::string(evalMethodName(sr)) + " against " + evalMethodName(base) +
+                  " on the same seeds (sensor resetting from the detections, SAD outlier cap): " + list + ".");
+  }
   // Why runs failed: how many ended on a rigid rotation about an asset (the SAD ambiguity).
-  for (ObservationSet method : p.methods) {
+  for (EvalMethod method : p.methods) {
     size_t failed = 0, rotations = 0, twins = 0, near = 0;
     for (size_t m = 0; m < p.missions.size(); ++m) {
       const CellSummary c = *summarizeCell(r, RunMode::kLocalization, method, m);
@@ -281,18 +307,22 @@ std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
     if (2 * rotations > failed)
       t += " Most failures are the ambiguity SAD leaves (a box pins the asset's centre, not the side it is seen "
            "from)" +
-           std::string(method == ObservationSet::kSadPrec ? ", which PRec did not always resolve." : ".");
+           std::string(methodObservations(method) == ObservationSet::kSadPrec ? ", which PRec did not always resolve." : ".");
     out.push_back(t);
   }
   // Does PRec help where SAD is ambiguous?
-  for (size_t m = 0; m < p.missions.size(); ++m) {
-    const CellSummary a = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSad, m);
-    const CellSummary b = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSadPrec, m);
-    const char* verdict = b.success_rate > a.success_rate    ? "improves on"
-                          : b.success_rate == a.success_rate ? "equals"
-                                                             : "is worse than";
-    out.push_back(evalMissionName(p.missions[m]) + ": PF-SAD+PRec (" + pct(b.success_rate) + ") " + verdict +
-                  " PF-SAD (" + pct(a.success_rate) + ").");
+  for (const auto& [sad_m, prec_m] : {std::pair{EvalMethod::kSad, EvalMethod::kSadPrec},
+                                      std::pair{EvalMethod::kSadSr, EvalMethod::kSadPrecSr}}) {
+    if (!hasMethod(p, sad_m) || !hasMethod(p, prec_m)) continue;
+    for (size_t m = 0; m < p.missions.size(); ++m) {
+      const CellSummary a = *summarizeCell(r, RunMode::kLocalization, sad_m, m);
+      const CellSummary b = *summarizeCell(r, RunMode::kLocalization, prec_m, m);
+      const char* verdict = b.success_rate > a.success_rate    ? "improves on"
+                            : b.success_rate == a.success_rate ? "equals"
+                                                               : "is worse than";
+      out.push_back(evalMissionName(p.missions[m]) + ": " + evalMethodName(prec_m) + " (" + pct(b.success_rate) +
+                    ") " + verdict + " " + evalMethodName(sad_m) + " (" + pct(a.success_rate) + ").");
+    }
   }
   return out;
 }
@@ -301,12 +331,12 @@ json resultsJson(const EvalResults& r) {
   const EvalPlan& p = r.plan;
   json j;
   for (RunMode mode : p.modes)
-    for (ObservationSet method : p.methods)
+    for (EvalMethod method : p.methods)
       for (size_t m = 0; m < p.missions.size(); ++m)
         j[runModeName(mode)][evalMethodName(method)][evalMissionName(p.missions[m])] =
             cellJson(*summarizeCell(r, mode, method, m));
   json paper;
-  for (ObservationSet method : {ObservationSet::kSad, ObservationSet::kSadPrec})
+  for (EvalMethod method : {EvalMethod::kSad, EvalMethod::kSadPrec})
     for (int m = 1; m <= 3; ++m) {
       const PaperCell c = *paperTableI(method, m);
       paper["localization"][evalMethodName(method)][evalMissionName(m)] = {{"success_rate", c.success_rate},
@@ -323,7 +353,7 @@ json resultsJson(const EvalResults& r) {
       const SweepParameter sp = SweepParameter(k);
       json q;
       q["values"] = p.sweep.values(sp);
-      for (ObservationSet method : p.methods)
+      for (EvalMethod method : p.sweep.methods)
         for (size_t m = 0; m < p.missions.size(); ++m) {
           json rates = json::array(), acc = json::array();
           for (size_t v = 0; v < p.sweep.values(sp).size(); ++v) {
@@ -400,7 +430,7 @@ cv::Mat trackingErrorImage(const EvalResults& r, size_t mission) {
   for (Plot* q : {&pos, &yaw}) q->width_px = 1100, q->height_px = 430;
   double ymax = 0.1, yawmax = 0.01;
   size_t colour = 0;
-  for (ObservationSet method : p.methods) {
+  for (EvalMethod method : p.methods) {
     // Samples of every run at the same marks (the truth does not depend on the seed).
     std::vector<const RunScores*> runs;
     for (const RunOutcome& o : r.outcomes) {
@@ -413,7 +443,8 @@ cv::Mat trackingErrorImage(const EvalResults& r, size_t mission) {
     for (const RunScores* s : runs) n = std::min(n, s->distance_m.size());
     LineSeries lp, ly;
     lp.label = ly.label = std::string(evalMethodName(method)) + " mean (band: 10-90 %)";
-    lp.color = ly.color = paletteColor(colour == 0 ? 5 : 2);
+    static const int kColours[] = {5, 2, 1, 3};
+    lp.color = ly.color = paletteColor(kColours[colour % 4]);
     lp.band_alpha = ly.band_alpha = 0.22;
     std::vector<double> v(runs.size());
     for (size_t i = 0; i < n; ++i) {
@@ -483,17 +514,17 @@ cv::Mat sweepImage(const EvalResults& r) {
     const double pad = hi > lo ? 0.04 * (hi - lo) : 0.5;
     q.x_range = std::make_pair(lo - pad, hi + pad);
     q.legend = LegendPosition::kBest;
-    for (size_t mi = 0; mi < p.methods.size(); ++mi)
+    for (size_t mi = 0; mi < p.sweep.methods.size(); ++mi)
       for (size_t m = 0; m < p.missions.size(); ++m) {
         LineSeries l;
-        l.label = std::string(evalMethodName(p.methods[mi])) + ", " + evalMissionName(p.missions[m]);
+        l.label = std::string(evalMethodName(p.sweep.methods[mi])) + ", " + evalMissionName(p.missions[m]);
         l.color = paletteColor(m);
-        l.dashed = p.methods[mi] == ObservationSet::kSad;
+        l.dashed = methodObservations(p.sweep.methods[mi]) == ObservationSet::kSad;
         ScatterSeries dots;
         dots.color = l.color;
         dots.size_px = 4.0;
         for (size_t i : order) {
-          const double rate = 100.0 * summarizeCell(r, p.sweep.mode, p.methods[mi], m, k, i)->success_rate;
+          const double rate = 100.0 * summarizeCell(r, p.sweep.mode, p.sweep.methods[mi], m, k, i)->success_rate;
           // Offset the lines by a hair so equal rates of different lines stay visible.
           const double y = rate + (double(mi * p.missions.size() + m) - 2.5) * 0.6;
           l.x.push_back(values[i]);
@@ -541,7 +572,7 @@ std::string reportMarkdown(const EvalResults& r) {
     s += "\n|---|";
     for (size_t m = 0; m < p.missions.size(); ++m) s += "---|---|";
     s += "\n";
-    for (ObservationSet method : p.methods) {
+    for (EvalMethod method : p.methods) {
       s += std::string("| ") + evalMethodName(method) + " |";
       for (size_t m = 0; m < p.missions.size(); ++m) {
         const CellSummary c = *summarizeCell(r, RunMode::kLocalization, method, m);
@@ -555,7 +586,7 @@ std::string reportMarkdown(const EvalResults& r) {
     }
     s += "\nConvergence distance (successful runs: median / max [m]) and how the failed runs ended (final pose, "
          "see Definitions):\n\n| | mission | converged after (median / max) | failed runs |\n|---|---|---|---|\n";
-    for (ObservationSet method : p.methods)
+    for (EvalMethod method : p.methods)
       for (size_t m = 0; m < p.missions.size(); ++m) {
         const CellSummary c = *summarizeCell(r, RunMode::kLocalization, method, m);
         std::string conv = c.convergence_median_m
@@ -588,7 +619,7 @@ std::string reportMarkdown(const EvalResults& r) {
          "[0.18, 2.87] m, yaw [-0.041, 0.034] rad).\n\n";
     s += "| | mission | success | position error min / mean / max [m] | yaw error min / mean / max [rad] |\n"
          "|---|---|---|---|---|\n";
-    for (ObservationSet method : p.methods)
+    for (EvalMethod method : p.methods)
       for (size_t m = 0; m < p.missions.size(); ++m) {
         const CellSummary c = *summarizeCell(r, RunMode::kTracking, method, m);
         s += std::string("| ") + evalMethodName(method) + " | " + evalMissionName(p.missions[m]) + " | " + rateText(c) +
@@ -619,7 +650,7 @@ std::string reportMarkdown(const EvalResults& r) {
       s += "\n|---|---|";
       for (size_t i = 0; i < values.size(); ++i) s += "---|";
       s += "\n";
-      for (ObservationSet method : p.methods)
+      for (EvalMethod method : p.sweep.methods)
         for (size_t m = 0; m < p.missions.size(); ++m) {
           s += std::string("| ") + evalMethodName(method) + " | " + evalMissionName(p.missions[m]) + " |";
           for (size_t v = 0; v < values.size(); ++v)
@@ -627,7 +658,7 @@ std::string reportMarkdown(const EvalResults& r) {
           s += "\n";
         }
       s += "\n";
-      for (ObservationSet method : p.methods) s += "- " + breakSentence(r, method, sp) + "\n";
+      for (EvalMethod method : p.sweep.methods) s += "- " + breakSentence(r, method, sp) + "\n";
       s += "\n";
     }
     s += "![sweep](sweep.png)\n\n";

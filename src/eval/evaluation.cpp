@@ -32,7 +32,7 @@ constexpr uint64_t kMainTag = 0xe7a1, kSweepTag = 0x5eeb;
 
 std::vector<EvalJob> planJobs(const EvalPlan& p) {
   std::vector<EvalJob> jobs;
-  auto add = [&](RunMode mode, ObservationSet method, size_t m, size_t run, int param, size_t value) {
+  auto add = [&](RunMode mode, EvalMethod method, size_t m, size_t run, int param, size_t value) {
     EvalJob j;
     j.index = jobs.size();
     j.mode = mode;
@@ -45,13 +45,13 @@ std::vector<EvalJob> planJobs(const EvalPlan& p) {
     jobs.push_back(j);
   };
   for (RunMode mode : p.modes)
-    for (ObservationSet method : p.methods)
+    for (EvalMethod method : p.methods)
       for (size_t m = 0; m < p.missions.size(); ++m)
         for (size_t r = 0; r < p.runs; ++r) add(mode, method, m, r, -1, 0);
   if (p.sweep.enabled)
     for (int k = 0; k < kNumSweepParameters; ++k)
       for (size_t v = 0; v < p.sweep.values(SweepParameter(k)).size(); ++v)
-        for (ObservationSet method : p.methods)
+        for (EvalMethod method : p.sweep.methods)
           for (size_t m = 0; m < p.missions.size(); ++m)
             for (size_t r = 0; r < p.sweep.runs; ++r) add(p.sweep.mode, method, m, r, k, v);
   return jobs;
@@ -201,15 +201,21 @@ std::string classifyFailure(const Scene& scene, const RunScores& s, const Pose2&
   return "rotated about " + scene.assets[size_t(best)].spec.name;
 }
 
-uint64_t evalRunSeed(uint64_t seed, RunMode mode, ObservationSet method, int mission, size_t run, bool sweep) {
-  return hashKeys(hashKeys(seed, sweep ? kSweepTag : kMainTag, uint64_t(mode) + 1, uint64_t(method) + 1),
+uint64_t evalRunSeed(uint64_t seed, RunMode mode, EvalMethod method, int mission, size_t run, bool sweep) {
+  // A resetting method shares its paper counterpart's seeds: the same INS errors and perception
+  // draws, so the two rows are a paired comparison.
+  return hashKeys(hashKeys(seed, sweep ? kSweepTag : kMainTag, uint64_t(mode) + 1, uint64_t(paperMethod(method)) + 1),
                   uint64_t(mission), uint64_t(run));
 }
 
 MissionOptions evalJobOptions(const EvalConfig& config, const EvalJob& job) {
   MissionOptions o = config.run;
   o.mode = job.mode;
-  o.observations = job.method;
+  o.observations = methodObservations(job.method);
+  if (methodResets(job.method)) {
+    o.pf.sensor_reset.enabled = true;
+    if (o.pf.sad.outlier_distance == 0.0) o.pf.sad.outlier_distance = kEvalOutlierDistance;
+  }
   o.seed = job.seed;
   if (job.sweep_parameter >= 0) {
     const SweepParameter p = SweepParameter(job.sweep_parameter);
@@ -284,8 +290,13 @@ json planJson(const EvalPlan& p) {
                         {"assets", p.mission_assets[m]}});
   json modes = json::array(), methods = json::array();
   for (RunMode m : p.modes) modes.push_back(runModeName(m));
-  for (ObservationSet m : p.methods) methods.push_back(evalMethodName(m));
-  json sweep = {{"enabled", p.sweep.enabled}, {"mode", runModeName(p.sweep.mode)}, {"runs", p.sweep.runs}};
+  for (EvalMethod m : p.methods) methods.push_back(evalMethodName(m));
+  json sweep_methods = json::array();
+  for (EvalMethod m : p.sweep.methods) sweep_methods.push_back(evalMethodName(m));
+  json sweep = {{"enabled", p.sweep.enabled},
+                {"mode", runModeName(p.sweep.mode)},
+                {"runs", p.sweep.runs},
+                {"methods", sweep_methods}};
   for (int k = 0; k < kNumSweepParameters; ++k)
     sweep[sweepParameterName(SweepParameter(k))] = p.sweep.values(SweepParameter(k));
   return {{"missions", missions},
@@ -327,6 +338,9 @@ EvalPlan planFromJson(const json& j, const std::string& where) {
     p.sweep.enabled = s.at("enabled").get<bool>();
     p.sweep.mode = parseRunMode(s.at("mode").get<std::string>(), where + ": sweep.mode");
     p.sweep.runs = s.at("runs").get<size_t>();
+    p.sweep.methods.clear();
+    for (const json& m : s.at("methods"))
+      p.sweep.methods.push_back(parseEvalMethod(m.get<std::string>(), where + ": sweep.methods"));
     for (int k = 0; k < kNumSweepParameters; ++k)
       p.sweep.values(SweepParameter(k)) = s.at(sweepParameterName(SweepParameter(k))).get<std::vector<double>>();
     p.localization_particles = j.at("localization").at("particles").get<size_t>();
@@ -387,7 +401,7 @@ ShardResult runEvalShard(const EvalConfig& config, const std::vector<const Missi
     for (const RunOutcome& o : out.outcomes) {
       const EvalJob& j = plan.jobs[o.job];
       if (j.mission != m || j.sweep_parameter >= 0 || j.mode != RunMode::kLocalization) continue;
-      const long rank = o.scores.success ? (j.method == ObservationSet::kSadPrec ? 0 : 1) : 2;
+      const long rank = o.scores.success ? (j.method == EvalMethod::kSadPrec ? 0 : 1) : 2;
       if (!best[0] || rank < best_rank[0]) best[0] = &o, best_rank[0] = rank;
       if (!o.scores.success && !best[1]) best[1] = &o;
     }

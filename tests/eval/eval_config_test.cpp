@@ -30,7 +30,10 @@ TEST(EvalConfig, DefaultsAreThePapersProtocol) {
   EXPECT_EQ(c.missions, (std::vector<int>{1, 2, 3}));
   EXPECT_EQ(c.runs, 10u);
   EXPECT_EQ(c.modes.size(), 2u);
-  EXPECT_EQ(c.methods.size(), 2u);
+  // The paper's two rows, then the same observations with flsim's filter additions.
+  EXPECT_EQ(c.methods, (std::vector<EvalMethod>{EvalMethod::kSad, EvalMethod::kSadPrec, EvalMethod::kSadSr,
+                                                EvalMethod::kSadPrecSr}));
+  EXPECT_EQ(c.sweep.methods, (std::vector<EvalMethod>{EvalMethod::kSadSr, EvalMethod::kSadPrecSr}));
   EXPECT_DOUBLE_EQ(c.definitions.sample_spacing_m, 1.0);
   EXPECT_DOUBLE_EQ(c.definitions.success_error_m, 1.0);
   EXPECT_DOUBLE_EQ(c.definitions.success_yaw_rad, 0.1);
@@ -55,14 +58,14 @@ methods: [PF-SAD+PRec]
 runs: 4
 seed: 9
 definitions: {sample_spacing_m: 2, success_error_m: 0.5, success_yaw_rad: 0.05}
-sweep: {enabled: true, runs: 2, mode: tracking, miss_probability: [0, 0.5], particles: [100, 200]}
+sweep: {enabled: true, runs: 2, mode: tracking, methods: [PF-SAD], miss_probability: [0, 0.5], particles: [100, 200]}
 run: {particles: 700, detector: {miss_probability: 0.2}}
 )");
   const EvalConfig c = parseEvalConfig(n, "e.yaml:", "/base");
   EXPECT_EQ(c.missions, (std::vector<int>{3, 1}));
   EXPECT_EQ(c.missions_dir, "/base/m");
   EXPECT_EQ(c.modes, (std::vector<RunMode>{RunMode::kTracking}));
-  EXPECT_EQ(c.methods, (std::vector<ObservationSet>{ObservationSet::kSadPrec}));
+  EXPECT_EQ(c.methods, (std::vector<EvalMethod>{EvalMethod::kSadPrec}));
   EXPECT_EQ(c.runs, 4u);
   EXPECT_EQ(c.seed, 9u);
   EXPECT_DOUBLE_EQ(c.definitions.sample_spacing_m, 2.0);
@@ -70,6 +73,7 @@ run: {particles: 700, detector: {miss_probability: 0.2}}
   EXPECT_DOUBLE_EQ(c.definitions.success_yaw_rad, 0.05);
   EXPECT_TRUE(c.sweep.enabled);
   EXPECT_EQ(c.sweep.runs, 2u);
+  EXPECT_EQ(c.sweep.methods, (std::vector<EvalMethod>{EvalMethod::kSad}));
   EXPECT_EQ(c.sweep.mode, RunMode::kTracking);
   EXPECT_EQ(c.sweep.miss_probability, (std::vector<double>{0, 0.5}));
   EXPECT_EQ(c.sweep.particles, (std::vector<double>{100, 200}));
@@ -114,9 +118,13 @@ TEST(EvalConfig, ListFlagsParseAndFailClearly) {
   EXPECT_NE(errorOf([] { parseMissionList("2,2", "--missions"); }).find("listed twice"), std::string::npos);
   EXPECT_NE(errorOf([] { parseMissionList("1,,2", "--missions"); }).find("empty item"), std::string::npos);
   EXPECT_EQ(parseMethodList("sad+prec,PF-SAD", "--methods"),
-            (std::vector<ObservationSet>{ObservationSet::kSadPrec, ObservationSet::kSad}));
-  EXPECT_EQ(parseEvalMethod("PF-(SAD+PRec)", "m"), ObservationSet::kSadPrec);
-  EXPECT_STREQ(evalMethodName(ObservationSet::kSad), "PF-SAD");
+            (std::vector<EvalMethod>{EvalMethod::kSadPrec, EvalMethod::kSad}));
+  EXPECT_EQ(parseEvalMethod("PF-(SAD+PRec)", "m"), EvalMethod::kSadPrec);
+  EXPECT_EQ(parseEvalMethod("pf-sad+sr", "m"), EvalMethod::kSadSr);
+  EXPECT_EQ(parseEvalMethod("PF-SAD+PRec+SR", "m"), EvalMethod::kSadPrecSr);
+  for (EvalMethod m : {EvalMethod::kSad, EvalMethod::kSadPrec, EvalMethod::kSadSr, EvalMethod::kSadPrecSr})
+    EXPECT_EQ(parseEvalMethod(evalMethodName(m), "m"), m);
+  EXPECT_STREQ(evalMethodName(EvalMethod::kSad), "PF-SAD");
   EXPECT_EQ(parseModeList("tracking", "--modes"), (std::vector<RunMode>{RunMode::kTracking}));
   EXPECT_THROW(parseModeList("tracking,flying", "--modes"), Error);
 }
@@ -136,7 +144,7 @@ TEST(EvalConfig, EveryRunHasItsOwnSeed) {
   std::set<uint64_t> seeds;
   size_t n = 0;
   for (RunMode mode : {RunMode::kLocalization, RunMode::kTracking})
-    for (ObservationSet m : {ObservationSet::kSad, ObservationSet::kSadPrec})
+    for (EvalMethod m : {EvalMethod::kSad, EvalMethod::kSadPrec})
       for (int mission = 1; mission <= 3; ++mission)
         for (size_t run = 0; run < 50; ++run)
           for (bool sweep : {false, true}) {
@@ -144,10 +152,10 @@ TEST(EvalConfig, EveryRunHasItsOwnSeed) {
             ++n;
           }
   EXPECT_EQ(seeds.size(), n);
-  EXPECT_NE(evalRunSeed(1, RunMode::kTracking, ObservationSet::kSad, 1, 0, false),
-            evalRunSeed(2, RunMode::kTracking, ObservationSet::kSad, 1, 0, false));
-  EXPECT_EQ(evalRunSeed(5, RunMode::kTracking, ObservationSet::kSad, 2, 3, false),
-            evalRunSeed(5, RunMode::kTracking, ObservationSet::kSad, 2, 3, false));
+  EXPECT_NE(evalRunSeed(1, RunMode::kTracking, EvalMethod::kSad, 1, 0, false),
+            evalRunSeed(2, RunMode::kTracking, EvalMethod::kSad, 1, 0, false));
+  EXPECT_EQ(evalRunSeed(5, RunMode::kTracking, EvalMethod::kSad, 2, 3, false),
+            evalRunSeed(5, RunMode::kTracking, EvalMethod::kSad, 2, 3, false));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include "flsim/eval/evaluation.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <tbb/global_control.h>
@@ -69,6 +71,8 @@ legs:
     EvalConfig c;
     c.missions = {1, 3};
     c.runs = 2;
+    c.methods = {EvalMethod::kSad, EvalMethod::kSadPrec};
+    c.sweep.methods = c.methods;
     c.run.particles = 150;
     c.sweep.enabled = true;
     c.sweep.runs = 1;
@@ -91,6 +95,35 @@ legs:
 };
 MissionSetup* Evaluation::a_ = nullptr;
 MissionSetup* Evaluation::b_ = nullptr;
+
+TEST_F(Evaluation, ResettingMethodsAreThePaperRowsWithFlsimsFilterOnTheSameSeeds) {
+  EvalConfig c = smallConfig();
+  c.methods = {EvalMethod::kSadPrec, EvalMethod::kSadPrecSr};
+  const EvalPlan p = makeEvalPlan(c, setups());
+  size_t paired = 0;
+  for (const EvalJob& a : p.jobs)
+    for (const EvalJob& b : p.jobs) {
+      if (a.method != EvalMethod::kSadPrec || b.method != EvalMethod::kSadPrecSr || a.mode != b.mode ||
+          a.mission != b.mission || a.run != b.run || a.sweep_parameter != b.sweep_parameter ||
+          a.sweep_value != b.sweep_value)
+        continue;
+      EXPECT_EQ(a.seed, b.seed);
+      const MissionOptions oa = evalJobOptions(c, a), ob = evalJobOptions(c, b);
+      EXPECT_EQ(oa.observations, ObservationSet::kSadPrec);
+      EXPECT_EQ(ob.observations, ObservationSet::kSadPrec);
+      EXPECT_FALSE(oa.pf.sensor_reset.enabled);
+      EXPECT_EQ(oa.pf.sad.outlier_distance, 0.0);
+      EXPECT_TRUE(ob.pf.sensor_reset.enabled);
+      EXPECT_EQ(ob.pf.sad.outlier_distance, kEvalOutlierDistance);
+      ++paired;
+    }
+  EXPECT_EQ(paired, 2u * 2u * 2u);  // modes x missions x runs of the main table
+  // A cap set in the run config is kept.
+  c.run.pf.sad.outlier_distance = 5.0;
+  const auto sr = std::find_if(p.jobs.begin(), p.jobs.end(), [](const EvalJob& j) { return j.method == EvalMethod::kSadPrecSr; });
+  ASSERT_NE(sr, p.jobs.end());
+  EXPECT_EQ(evalJobOptions(c, *sr).pf.sad.outlier_distance, 5.0);
+}
 
 TEST_F(Evaluation, PlanListsEveryRunInOrderWithItsSeed) {
   const EvalConfig c = smallConfig();
@@ -116,7 +149,7 @@ TEST_F(Evaluation, PlanListsEveryRunInOrderWithItsSeed) {
   // The first cell is (localization, PF-SAD, mission 1), runs 0 and 1.
   EXPECT_EQ(p.jobs[1].run, 1u);
   EXPECT_EQ(p.jobs[2].mission, 1u);
-  EXPECT_EQ(p.jobs[4].method, ObservationSet::kSadPrec);
+  EXPECT_EQ(p.jobs[4].method, EvalMethod::kSadPrec);
   EXPECT_EQ(p.jobs[8].mode, RunMode::kTracking);
   // Sweep options: one parameter moves, the rest stay at the base.
   const EvalJob& noisy = p.jobs[main + 1 * 2 * 2];  // detector noise value 8
@@ -182,7 +215,7 @@ TEST_F(Evaluation, OutputsAreByteIdenticalForAnyThreadCountAndSharding) {
         const nlohmann::json& cell = j.at(mode).at(method).at(mission);
         EXPECT_EQ(cell.at("runs"), 2);
         const RunMode rm = parseRunMode(mode, "");
-        const ObservationSet om = parseEvalMethod(method, "");
+        const EvalMethod om = parseEvalMethod(method, "");
         size_t ok = 0;
         for (const RunOutcome& o : two.outcomes) {
           const EvalJob& job = two.plan.jobs[o.job];
@@ -261,7 +294,7 @@ EvalResults syntheticResults(size_t sad_m3_successes, size_t prec_failures) {
   p.mission_duration_s = {20};
   p.mission_assets = {{"cover"}};
   p.modes = {RunMode::kLocalization};
-  p.methods = {ObservationSet::kSad, ObservationSet::kSadPrec};
+  p.methods = {EvalMethod::kSad, EvalMethod::kSadPrec};
   p.runs = 10;
   p.seed = 1;
   EvalConfig c;
@@ -272,7 +305,7 @@ EvalResults syntheticResults(size_t sad_m3_successes, size_t prec_failures) {
   for (size_t k = 0; k < 20; ++k) {
     EvalJob j;
     j.index = k;
-    j.method = k < 10 ? ObservationSet::kSad : ObservationSet::kSadPrec;
+    j.method = k < 10 ? EvalMethod::kSad : EvalMethod::kSadPrec;
     j.run = k % 10;
     p.jobs.push_back(j);
     RunOutcome o;
@@ -293,7 +326,7 @@ EvalResults syntheticResults(size_t sad_m3_successes, size_t prec_failures) {
 
 TEST(EvalReport, SummariesPoolTheConvergedTailsOfSuccessfulRuns) {
   const EvalResults r = syntheticResults(4, 0);
-  const CellSummary sad = *summarizeCell(r, RunMode::kLocalization, ObservationSet::kSad, 0);
+  const CellSummary sad = *summarizeCell(r, RunMode::kLocalization, EvalMethod::kSad, 0);
   EXPECT_EQ(sad.runs, 10u);
   EXPECT_EQ(sad.successes, 4u);
   EXPECT_DOUBLE_EQ(sad.success_rate, 0.4);
@@ -304,11 +337,11 @@ TEST(EvalReport, SummariesPoolTheConvergedTailsOfSuccessfulRuns) {
   EXPECT_DOUBLE_EQ(sad.position_error_max_m, 9.0);
   EXPECT_DOUBLE_EQ(sad.position_error_min_m, 0.2);
   EXPECT_DOUBLE_EQ(sad.yaw_error_min_rad, -0.02);
-  EXPECT_FALSE(summarizeCell(r, RunMode::kTracking, ObservationSet::kSad, 0).has_value());
-  const auto paper = paperTableI(ObservationSet::kSadPrec, 3);
+  EXPECT_FALSE(summarizeCell(r, RunMode::kTracking, EvalMethod::kSad, 0).has_value());
+  const auto paper = paperTableI(EvalMethod::kSadPrec, 3);
   ASSERT_TRUE(paper.has_value());
   EXPECT_DOUBLE_EQ(paper->accuracy_mean_m, 0.34);
-  EXPECT_FALSE(paperTableI(ObservationSet::kSad, 4).has_value());
+  EXPECT_FALSE(paperTableI(EvalMethod::kSad, 4).has_value());
   // Wilson 95 % intervals (reference values from the closed form).
   EXPECT_NEAR(sad.success_ci95_low, 0.1682, 1e-4);
   EXPECT_NEAR(sad.success_ci95_high, 0.6873, 1e-4);

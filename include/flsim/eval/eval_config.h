@@ -14,11 +14,24 @@
 
 namespace flsim {
 
-/// "PF-SAD" or "PF-SAD+PRec" (the names of the paper's Table I rows).
-const char* evalMethodName(ObservationSet method);
-/// Accepts "PF-SAD", "sad", "PF-SAD+PRec", "PF-(SAD+PRec)", "sad+prec" (case-insensitive);
-/// throws Error naming `what` and the value otherwise.
-ObservationSet parseEvalMethod(const std::string& text, const std::string& what);
+/// A row of the tables: the paper's two methods (its Table I rows, with the paper's filter as
+/// flsim implements it) and the same observation sets with flsim's filter additions, sensor
+/// resetting from the detections and the SAD outlier cap (docs/pf.md), which the paper does not
+/// have. The values of the first two equal ObservationSet's.
+enum class EvalMethod { kSad = 0, kSadPrec = 1, kSadSr = 2, kSadPrecSr = 3 };
+/// "PF-SAD", "PF-SAD+PRec", "PF-SAD+SR", "PF-SAD+PRec+SR".
+const char* evalMethodName(EvalMethod method);
+/// The observation models a method uses.
+ObservationSet methodObservations(EvalMethod method);
+/// True for the methods with flsim's sensor resetting and outlier cap.
+bool methodResets(EvalMethod method);
+/// The paper's method with the same observations (itself for kSad, kSadPrec).
+EvalMethod paperMethod(EvalMethod method);
+/// The SAD outlier cap a resetting method uses when the run config does not set one.
+constexpr double kEvalOutlierDistance = 3.0;
+/// Accepts "PF-SAD", "sad", "PF-SAD+PRec", "PF-(SAD+PRec)", "sad+prec", and the same with
+/// "+SR" (case-insensitive); throws Error naming `what` and the value otherwise.
+EvalMethod parseEvalMethod(const std::string& text, const std::string& what);
 
 /// The scores of one run, computed from its per-frame records (eval_metrics.h).
 struct EvalDefinitions {
@@ -46,6 +59,9 @@ struct SweepConfig {
   bool enabled{false};
   RunMode mode{RunMode::kLocalization};  // the hard case: what breaks first
   size_t runs{5};                        // runs per (point, method, mission), >= 1
+  // Methods swept: flsim's filter by default, the one whose breaking points are news (the
+  // paper's filter already fails at the default perception, see the main table).
+  std::vector<EvalMethod> methods{EvalMethod::kSadSr, EvalMethod::kSadPrecSr};
   std::vector<double> detector_noise_scale{0.0, 1.0, 2.0, 4.0};
   std::vector<double> miss_probability{0.0, 0.1, 0.3, 0.6};
   std::vector<double> wrong_region_probability{0.0, 0.05, 0.2, 0.5};
@@ -61,7 +77,7 @@ struct EvalConfig {
   std::string missions_dir{"scenes"};
   std::string sonar_path;  // empty = Tritech Gemini 720i defaults
   std::vector<RunMode> modes{RunMode::kLocalization, RunMode::kTracking};
-  std::vector<ObservationSet> methods{ObservationSet::kSad, ObservationSet::kSadPrec};
+  std::vector<EvalMethod> methods{EvalMethod::kSad, EvalMethod::kSadPrec, EvalMethod::kSadSr, EvalMethod::kSadPrecSr};
   size_t runs{10};  // M runs per (mode, method, mission), >= 1
   uint64_t seed{1};
   // Base options of every run (filter, perception, particle counts, init); mode, observations
@@ -82,7 +98,7 @@ std::string evalMissionPath(int number, const std::string& dir, const std::strin
 std::vector<int> parseMissionList(const std::string& text, const std::string& what);
 /// Parses "localization,tracking" / "PF-SAD,PF-SAD+PRec" (no duplicates); throws naming `what`.
 std::vector<RunMode> parseModeList(const std::string& text, const std::string& what);
-std::vector<ObservationSet> parseMethodList(const std::string& text, const std::string& what);
+std::vector<EvalMethod> parseMethodList(const std::string& text, const std::string& what);
 
 /// Reads an eval config YAML. Keys (all optional, strict): missions [1, 2, 3], missions_dir,
 /// sonar, modes [localization, tracking], methods [PF-SAD, PF-SAD+PRec], runs, seed,

@@ -34,7 +34,7 @@ struct CellSummary {
 
 /// Summary of the main-table runs of (mode, method, mission index); nullopt when the plan has
 /// no such cell. Sweep runs: pass the parameter and value index.
-std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, ObservationSet method, size_t mission,
+std::optional<CellSummary> summarizeCell(const EvalResults& r, RunMode mode, EvalMethod method, size_t mission,
                                          int sweep_parameter = -1, size_t sweep_value = 0);
 
 /// The 95 % Wilson score interval [low, high] of a success rate of `successes` in `runs` > 0.
@@ -45,7 +45,7 @@ std::pair<double, double> wilsonInterval95(size_t successes, size_t runs);
 struct PaperCell {
   double success_rate, accuracy_mean_m, accuracy_std_m;
 };
-std::optional<PaperCell> paperTableI(ObservationSet method, int mission);
+std::optional<PaperCell> paperTableI(EvalMethod method, int mission);
 
 /// results.json: {localization|tracking: {PF-SAD|PF-SAD+PRec: {missionN: {...}}}, sweep,
 /// paper, definitions, plan, expected_science}.

@@ -23,7 +23,7 @@ namespace flsim {
 struct EvalJob {
   size_t index{0};  // position in the plan: fixes the order of every output
   RunMode mode{RunMode::kLocalization};
-  ObservationSet method{ObservationSet::kSad};
+  EvalMethod method{EvalMethod::kSad};
   size_t mission{0};        // index into EvalPlan::missions
   size_t run{0};            // 0 .. runs - 1 of its cell
   int sweep_parameter{-1};  // -1: the main table; else a SweepParameter
@@ -40,7 +40,7 @@ struct EvalPlan {
   std::vector<double> mission_duration_s;                // [s]
   std::vector<std::vector<std::string>> mission_assets;  // asset names, for the failure classes
   std::vector<RunMode> modes;
-  std::vector<ObservationSet> methods;
+  std::vector<EvalMethod> methods;
   size_t runs{0};
   uint64_t seed{0};
   EvalDefinitions definitions;
@@ -60,7 +60,7 @@ EvalPlan planFromJson(const nlohmann::json& j, const std::string& where);
 /// The seed of a run: a hash of (seed, mode, method, mission number, run index); sweep runs add
 /// a tag, and use the same seeds at every point of a parameter (common random numbers: the
 /// curves move with the parameter, not with the noise draws).
-uint64_t evalRunSeed(uint64_t seed, RunMode mode, ObservationSet method, int mission, size_t run, bool sweep);
+uint64_t evalRunSeed(uint64_t seed, RunMode mode, EvalMethod method, int mission, size_t run, bool sweep);
 
 /// The options of one run: the config's base options with the job's mode, method, seed and
 /// sweep value applied.
