@@ -39,9 +39,9 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
   predict(params.motion, increment, p, state.rng);
   const SensorResetParams& sr = params.sensor_reset;
   if (sr.enabled) {
-    // How well the cloud explains what is seen (SensorResetParams): SAD alone first, then the
-    // share of the weight inside the recognised region, from the log-sums around PRec:
-    // e^(L1 - L0) = 1 + (alpha - 1) mass.
+    // How well the cloud explains what is seen (SensorResetParams): SAD alone first, then
+    // PRec's mean likelihood over its largest, e^(L1 - L0) / alpha = (1 + (alpha - 1) mass) /
+    // alpha, mass the share of the weight inside the recognised region.
     stats.detections_used =
         observeSadExplained(model, obs.detections, obs.z_m, p, state.observation_scratch, state.log_explained);
     double m = stats.detections_used > 0
@@ -50,8 +50,7 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
     if (obs.region_class > 0) {
       const double l0 = logSumExp(p.logw);
       stats.prec_applied = observePrec(model, obs.region_class, p, state.observation_scratch);
-      const double mass = (std::exp(logSumExp(p.logw) - l0) - 1.0) / (params.prec.alpha - 1.0);
-      m *= std::clamp(mass, 0.0, 1.0);
+      m *= std::clamp(std::exp(logSumExp(p.logw) - l0) / params.prec.alpha, 0.0, 1.0);
     }
     state.reset_explained = (1.0 - sr.smoothing) * state.reset_explained + sr.smoothing * m;
     if (stats.detections_used > 0)

@@ -114,7 +114,8 @@ struct OrbitParams {
 /// says how well the cloud explains the observations: the mean SAD likelihood sum_i w_i
 /// exp(-dist_ij) of its best-explained detection j (observeSadExplained; an unexplained box
 /// beside an explained one is a false positive, not a lost filter; 1 when nothing is detected),
-/// times the share of the weight inside the recognised PRec region (1 without one). s is its
+/// times PRec's mean likelihood over its largest, (1 + (alpha - 1) mass) / alpha with mass the
+/// share of the weight inside the recognised region (1 without one). s is its
 /// exponential average over the updates (s starts at 1). A cloud on the true pose explains the
 /// default detector's boxes with m ~ 0.93 (eta 18 px^2 + E|sin 4 deg|); a cloud that is merely
 /// near (1 m, 20 deg off) with m ~ 0.5. When s < likelihood_threshold the filter has kept
