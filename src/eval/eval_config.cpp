@@ -277,7 +277,8 @@ EvalConfig parseEvalConfig(const YAML::Node& root, const std::string& where, con
     c.sweep.runs = size_t(s.integer("runs", long(c.sweep.runs)));
     if (s.has("methods")) {
       c.sweep.methods.clear();
-      for (const std::string& v : stringList(s, "methods")) c.sweep.methods.push_back(parseEvalMethod(v, s.where("methods")));
+      for (const std::string& v : stringList(s, "methods"))
+        c.sweep.methods.push_back(parseEvalMethod(v, s.where("methods")));
       noDuplicates(c.sweep.methods, s.where("methods"));
     }
     for (int k = 0; k < kNumSweepParameters; ++k) {

@@ -307,12 +307,13 @@ std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
     if (2 * rotations > failed)
       t += " Most failures are the ambiguity SAD leaves (a box pins the asset's centre, not the side it is seen "
            "from)" +
-           std::string(methodObservations(method) == ObservationSet::kSadPrec ? ", which PRec did not always resolve." : ".");
+           std::string(methodObservations(method) == ObservationSet::kSadPrec ? ", which PRec did not always resolve."
+                                                                              : ".");
     out.push_back(t);
   }
   // Does PRec help where SAD is ambiguous?
-  for (const auto& [sad_m, prec_m] : {std::pair{EvalMethod::kSad, EvalMethod::kSadPrec},
-                                      std::pair{EvalMethod::kSadSr, EvalMethod::kSadPrecSr}}) {
+  for (const auto& [sad_m, prec_m] :
+       {std::pair{EvalMethod::kSad, EvalMethod::kSadPrec}, std::pair{EvalMethod::kSadSr, EvalMethod::kSadPrecSr}}) {
     if (!hasMethod(p, sad_m) || !hasMethod(p, prec_m)) continue;
     for (size_t m = 0; m < p.missions.size(); ++m) {
       const CellSummary a = *summarizeCell(r, RunMode::kLocalization, sad_m, m);
@@ -320,8 +321,8 @@ std::vector<std::string> expectedScienceFindings(const EvalResults& r) {
       const char* verdict = b.success_rate > a.success_rate    ? "improves on"
                             : b.success_rate == a.success_rate ? "equals"
                                                                : "is worse than";
-      out.push_back(evalMissionName(p.missions[m]) + ": " + evalMethodName(prec_m) + " (" + pct(b.success_rate) +
-                    ") " + verdict + " " + evalMethodName(sad_m) + " (" + pct(a.success_rate) + ").");
+      out.push_back(evalMissionName(p.missions[m]) + ": " + evalMethodName(prec_m) + " (" + pct(b.success_rate) + ") " +
+                    verdict + " " + evalMethodName(sad_m) + " (" + pct(a.success_rate) + ").");
     }
   }
   return out;

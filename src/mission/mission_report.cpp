@@ -158,7 +158,8 @@ nlohmann::json metricsJson(const MissionSetup& setup, const MissionResult& r) {
 Plot missionMapPlot(const MissionSetup& setup, const MissionResult& r) {
   const std::string title = r.mission_name + ": " + runModeName(r.options.mode) + ", PF-" +
                             (r.options.observations == ObservationSet::kSad ? "SAD" : "(SAD+PRec)") +
-                            (r.options.pf.sensor_reset.enabled ? "+SR" : "") + ", N = " + std::to_string(r.particles) + ", seed " + std::to_string(r.options.seed);
+                            (r.options.pf.sensor_reset.enabled ? "+SR" : "") + ", N = " + std::to_string(r.particles) +
+                            ", seed " + std::to_string(r.options.seed);
   Plot plot = trajectoryMapPlot(setup.scene(), r.truth, &r.dead_reckoning, title);
   plot.width_px = 1100;
   plot.height_px = 900;

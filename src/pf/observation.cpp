@@ -36,7 +36,8 @@ double sadOutOfViewDistance(const ProjectionModel& pm, const ObbMeasurement& d, 
 
 double sadDistance(const Obb& predicted, const ObbMeasurement& d, double eta, double out_of_view, double cap) {
   if (!predicted.in_view) return std::min(out_of_view, cap);
-  return std::min(cap, eta * (predicted.center - d.center_px).squaredNorm() + std::abs(std::sin(predicted.angle - d.angle_rad)));
+  return std::min(
+      cap, eta * (predicted.center - d.center_px).squaredNorm() + std::abs(std::sin(predicted.angle - d.angle_rad)));
 }
 
 void ObservationScratch::prepare(const ParticleSet& p) {
@@ -178,8 +179,8 @@ int observeSad(const PfModel& model, const std::vector<ObbMeasurement>& detectio
   return sadPass(model, detections, z_m, p, scratch);
 }
 
-int observeSadExplained(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z_m,
-                        ParticleSet& p, ObservationScratch& scratch, std::vector<double>& log_explained) {
+int observeSadExplained(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z_m, ParticleSet& p,
+                        ObservationScratch& scratch, std::vector<double>& log_explained) {
   log_explained.clear();
   if (detections.empty()) return 0;
   scratch.prepare(p);

@@ -1,8 +1,6 @@
 // `flsim eval` end to end on a tiny mission: every file, the same bytes for 1 and 2 threads and
 // after --shard + merge, and one clear error line, exit 2 and no output for bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -11,23 +9,19 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_test.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using flsim::testing::readFile;
 
-class EvalCmd : public ::testing::Test {
+class EvalCmd : public flsim::testing::CliTest {
  protected:
+  EvalCmd() : CliTest("eval") {}
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("flsim_evalcmd_" + std::to_string(::getpid()) + "_" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    CliTest::SetUp();
     fs::create_directories(dir_ / "missions");
     // "Mission 1": a 14 m pass beside the wellhead; a reduced sonar; few particles.
     std::ofstream(dir_ / "missions" / "mission1.yaml") << "scene: " << FLSIM_SOURCE_DIR << "/scenes/plant.yaml\n"
@@ -38,19 +32,6 @@ class EvalCmd : public ::testing::Test {
                                       << "run: {particles: 150}\n"
                                       << "sweep: {runs: 1, detector_noise_scale: [1, 4], miss_probability: [0.1],\n"
                                       << "        wrong_region_probability: [0.05], particles: [100]}\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  int run(const std::string& args, const std::string& global = "") {
-    const std::string cmd = "cd '" + std::string(FLSIM_SOURCE_DIR) + "' && '" + FLSIM_BINARY + "' " + global +
-                            " eval " + args + " >'" + (dir_ / "out.txt").string() + "' 2>'" +
-                            (dir_ / "err.txt").string() + "'";
-    const int status = std::system(cmd.c_str());
-    out_ = readFile(dir_ / "out.txt");
-    err_ = readFile(dir_ / "err.txt");
-    fs::remove(dir_ / "out.txt");
-    fs::remove(dir_ / "err.txt");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   std::string config() const { return "--config '" + (dir_ / "eval.yaml").string() + "'"; }
   void expectCleanError(const std::string& args, const std::string& what, const fs::path& out) {
@@ -66,9 +47,6 @@ class EvalCmd : public ::testing::Test {
       if (e.path().filename() != "timing.json") m[e.path().filename().string()] = readFile(e.path());
     return m;
   }
-
-  fs::path dir_;
-  std::string out_, err_;
 };
 
 TEST_F(EvalCmd, SameBytesForOneAndTwoThreadsAndAfterShardAndMerge) {

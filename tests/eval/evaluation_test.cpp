@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <unistd.h>
+#include <algorithm>
 
 #include <tbb/global_control.h>
 
@@ -120,7 +120,8 @@ TEST_F(Evaluation, ResettingMethodsAreThePaperRowsWithFlsimsFilterOnTheSameSeeds
   EXPECT_EQ(paired, 2u * 2u * 2u);  // modes x missions x runs of the main table
   // A cap set in the run config is kept.
   c.run.pf.sad.outlier_distance = 5.0;
-  const auto sr = std::find_if(p.jobs.begin(), p.jobs.end(), [](const EvalJob& j) { return j.method == EvalMethod::kSadPrecSr; });
+  const auto sr =
+      std::find_if(p.jobs.begin(), p.jobs.end(), [](const EvalJob& j) { return j.method == EvalMethod::kSadPrecSr; });
   ASSERT_NE(sr, p.jobs.end());
   EXPECT_EQ(evalJobOptions(c, *sr).pf.sad.outlier_distance, 5.0);
 }

@@ -1,8 +1,6 @@
 // `flsim mission` end to end: a short mission writes every file (and frames), bad input gives
 // one clear error line, a non-zero exit and no output directory.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,41 +8,24 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_test.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using flsim::testing::readFile;
 
-class MissionCmd : public ::testing::Test {
+class MissionCmd : public flsim::testing::CliTest {
  protected:
+  MissionCmd() : CliTest("mission") {}
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("flsim_missioncmd_" + std::to_string(::getpid()) + "_" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
     // A short mission (a 14 m pass beside the wellhead) and a reduced sonar.
     std::ofstream(dir_ / "short.yaml") << "scene: " << FLSIM_SOURCE_DIR << "/scenes/plant.yaml\n"
                                        << "start: {x: 10, y: 2, yaw_deg: 90}\n"
                                        << "legs:\n  - goto: {x: 10, y: 16}\n";
     std::ofstream(dir_ / "sonar.yaml") << "num_beams: 96\nelevation_rays: 12\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  int run(const std::string& args) {
-    const std::string cmd = "cd '" + std::string(FLSIM_SOURCE_DIR) + "' && '" + FLSIM_BINARY + "' mission " + args +
-                            " >'" + (dir_ / "out.txt").string() + "' 2>'" + (dir_ / "err.txt").string() + "'";
-    const int status = std::system(cmd.c_str());
-    out_ = readFile(dir_ / "out.txt");
-    err_ = readFile(dir_ / "err.txt");
-    fs::remove(dir_ / "out.txt");
-    fs::remove(dir_ / "err.txt");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   std::string base() const {
     return "--mission '" + (dir_ / "short.yaml").string() + "' --sonar '" + (dir_ / "sonar.yaml").string() + "'";
@@ -58,9 +39,6 @@ class MissionCmd : public ::testing::Test {
     EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
     EXPECT_FALSE(fs::exists(out)) << args;
   }
-
-  fs::path dir_;
-  std::string out_, err_;
 };
 
 TEST_F(MissionCmd, WritesEveryFileAndFrames) {

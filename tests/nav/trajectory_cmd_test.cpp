@@ -1,49 +1,24 @@
 // `flsim trajectory` end to end: files by extension, determinism, one-line errors and no
 // output on bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "../support/cli_test.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using flsim::testing::readFile;
 
-class TrajectoryCmd : public ::testing::Test {
+class TrajectoryCmd : public flsim::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("flsim_trajcmd_" + std::to_string(::getpid()) + "_" +
-                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  int run(const std::string& args) {
-    const std::string cmd = "cd '" + std::string(FLSIM_SOURCE_DIR) + "' && '" + FLSIM_BINARY + "' trajectory " + args +
-                            " >'" + (dir_ / "out.txt").string() + "' 2>'" + (dir_ / "err.txt").string() + "'";
-    const int status = std::system(cmd.c_str());
-    out_ = readFile(dir_ / "out.txt");
-    err_ = readFile(dir_ / "err.txt");
-    fs::remove(dir_ / "out.txt");
-    fs::remove(dir_ / "err.txt");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  TrajectoryCmd() : CliTest("trajectory") {}
   std::string p(const std::string& name) const { return "'" + (dir_ / name).string() + "'"; }
-
-  fs::path dir_;
-  std::string out_, err_;
 };
 
 TEST_F(TrajectoryCmd, WritesTruthDeadReckoningAndMap) {

@@ -33,8 +33,9 @@ TEST(DetectionProposal, OneRootIsTheTruePoseAndBothExplainTheBox) {
   const SonarConfig sonar;
   // A level asset and one tilted on uneven seabed (roll 3, pitch -2 deg): the closed form
   // handles the asset's z axis component too.
-  const PfModel model({mapAsset("a", assetPose(2, -1, 20), 6, 4, 0), mapAsset("b", assetPose(-4, 6, -70, 3, -2), 3, 3, 1)},
-                      ProjectionModel(sonar), sonar.mountPose(), PfParams{});
+  const PfModel model(
+      {mapAsset("a", assetPose(2, -1, 20), 6, 4, 0), mapAsset("b", assetPose(-4, 6, -70, 3, -2), 3, 3, 1)},
+      ProjectionModel(sonar), sonar.mountPose(), PfParams{});
   std::mt19937_64 gen(5);
   std::uniform_real_distribution<double> pos(-25, 25), yaw(-kPi, kPi), z(-29.0, -24.0);
   int checked = 0;

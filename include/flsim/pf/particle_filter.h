@@ -55,10 +55,10 @@ struct PfUpdateStats {
   bool resampled{false};
   double inject_probability{0.0};  // recovery: max(0, 1 - w_fast / w_slow) at this update
   size_t injected{0};
-  size_t orbited{0};    // particles moved by orbit moves
+  size_t orbited{0};           // particles moved by orbit moves
   double reset_fraction{0.0};  // sensor resetting: share of particles to replace at this update
   size_t reset_injected{0};    // particles replaced by poses drawn from the detections
-  size_t particles{0};  // N after the update
+  size_t particles{0};         // N after the update
 };
 
 /// predict -> SAD -> PRec -> normalise -> resample if ESS < threshold N. Single-threaded and
