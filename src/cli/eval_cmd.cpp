@@ -139,7 +139,7 @@ void addEvalCommand(CLI::App& app) {
   cmd->add_option("--missions", a->missions, "mission numbers, e.g. 1,2,3 (default); mission N is missionN.yaml");
   cmd->add_option("--missions-dir", a->missions_dir, "directory of missionN.yaml (default scenes)");
   cmd->add_option("--modes", a->modes, "localization,tracking (default both)");
-  cmd->add_option("--methods", a->methods, "PF-SAD,PF-SAD+PRec (default both)");
+  cmd->add_option("--methods", a->methods, "PF-SAD,PF-SAD+PRec,PF-SAD+SR,PF-SAD+PRec+SR (default all four)");
   cmd->add_option("--seed", a->seed, "seed of the evaluation; every run's seed is a hash of it (default 1)");
   cmd->add_option("--sonar", a->sonar, "sonar YAML file (default: Tritech Gemini 720i)");
   cmd->add_flag("--sweep", a->sweep, "also sweep detector noise, miss rate, PRec confusion and particle count");

@@ -133,13 +133,12 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
   const size_t n_frames = (n_samples - 1) / size_t(per_frame) + 1;
   const std::vector<size_t> snap_frames = snapshotFrames(n_frames, options.particle_snapshots);
   const Isometry3 X_BS = sonar.mountPose();
-  const double reach2_base = sonar.max_range_m;
   const bool render_all = options.render_all_frames || bool(on_frame);
   const MissionFrames* cache = on_frame ? nullptr : frames;
   if (cache) {
     require(cache->asset_pixels.size() == n_frames,
-            setup.name() + ": cached frames: " + std::to_string(cache->asset_pixels.size()) + " frames, the mission has " +
-                std::to_string(n_frames));
+            setup.name() + ": cached frames: " + std::to_string(cache->asset_pixels.size()) +
+                " frames, the mission has " + std::to_string(n_frames));
     for (const std::vector<long>& c : cache->asset_pixels)
       require(c.size() == scene.assets.size(), setup.name() + ": cached frames: wrong asset count");
   }
@@ -164,15 +163,7 @@ MissionResult runMission(const MissionSetup& setup, const MissionOptions& option
     const Isometry3 X_MS = gt.pose.toIsometry(gt.z) * X_BS;
 
     // Render (unless no asset can appear in this frame).
-    bool rendered = render_all;
-    if (!rendered) {
-      const Vector3 p = X_MS.translation();
-      for (size_t j = 0; j < scene.assets.size() && !rendered; ++j) {
-        const Vector3 d = scene.assets[j].pose().translation() - p;
-        const double reach = reach2_base + setup.assetRadii()[j];
-        rendered = d.x() * d.x() + d.y() * d.y() <= reach * reach;
-      }
-    }
+    const bool rendered = render_all || assetsCanAppear(setup, X_MS);
     auto t0 = Clock::now();
     if (rendered && !cache) renderer.render(X_MS, hashKeys(seed, kSpeckleStream), f, frame);
     auto t1 = Clock::now();

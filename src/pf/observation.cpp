@@ -74,17 +74,9 @@ inline double sadParticle(const ProjectionModel& pm, const Se2Mount& m, const Se
   return std::min(pr.in_view ? d : t.out_of_view, t.cap);
 }
 
-// log sum_i exp(l_i) of n values, stable for values far below -745.
-double logSumExpN(const double* l, size_t n) {
-  double mx = -std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < n; ++i) mx = std::max(mx, l[i]);
-  double sum = 0.0;
-  for (size_t i = 0; i < n; ++i) sum += std::exp(l[i] - mx);
-  return mx + std::log(sum);
-}
-
 // With `explained` non-null, also appends for each used detection log(sum_i w_i e^-d_i / sum_i w_i)
-// (the weights before that detection); that costs two more passes, so only sensor resetting asks.
+// (the weights before that detection); that costs a log-sum per detection plus one, so only
+// sensor resetting asks. The log-sum after detection j is the one before detection j + 1.
 int sadPass(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z, ParticleSet& p,
             ObservationScratch& sc, std::vector<double>* explained = nullptr) {
   // Local copies of the constants: the compiler then knows the weight stores cannot change
@@ -100,6 +92,7 @@ int sadPass(const PfModel& model, const std::vector<ObbMeasurement>& detections,
   const double* __restrict s = sc.sin_yaw.data();
   double* __restrict logw = p.logw.data();
   double* __restrict best = sc.best.data();
+  double log_sum = std::numeric_limits<double>::quiet_NaN();  // of logw, when `explained` needs it
   int used = 0;
   for (const ObbMeasurement& d : detections) {
     const std::vector<int>& candidates = model.assetsOfClass(d.class_id);
@@ -127,9 +120,11 @@ int sadPass(const PfModel& model, const std::vector<ObbMeasurement>& detections,
       }
     }
     if (explained) {
-      const double before = logSumExpN(logw, n);
+      if (std::isnan(log_sum)) log_sum = logSumExp(logw, n);
       for (size_t i = 0; i < n; ++i) best[i] = logw[i] - best[i];
-      explained->push_back(logSumExpN(best, n) - before);
+      const double after = logSumExp(best, n);
+      explained->push_back(after - log_sum);
+      log_sum = after;
       for (size_t i = 0; i < n; ++i) logw[i] = best[i];
       continue;
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "flsim/pf/detection_proposal.h"
+#include "flsim/pf/pf_math.h"
 #include "flsim/util/error.h"
 
 namespace flsim {
@@ -16,15 +17,6 @@ double logEma(double log_avg, double log_x, double a) {
   const double p = std::log1p(-a) + log_avg, q = std::log(a) + log_x;
   const double m = std::max(p, q);
   return m + std::log(std::exp(p - m) + std::exp(q - m));
-}
-
-// log sum_i exp(l_i), stable for log weights far below -745.
-double logSumExp(const std::vector<double>& l) {
-  double mx = -std::numeric_limits<double>::infinity();
-  for (double v : l) mx = std::max(mx, v);
-  double sum = 0.0;
-  for (double v : l) sum += std::exp(v - mx);
-  return mx + std::log(sum);
 }
 
 }  // namespace
@@ -48,9 +40,9 @@ PfUpdateStats updateFilter(const PfModel& model, PfState& state, const Pose2& in
                    ? std::exp(*std::max_element(state.log_explained.begin(), state.log_explained.end()))
                    : 1.0;
     if (obs.region_class > 0) {
-      const double l0 = logSumExp(p.logw);
+      const double l0 = logSumExp(p.logw.data(), p.size());
       stats.prec_applied = observePrec(model, obs.region_class, p, state.observation_scratch);
-      m *= std::clamp(std::exp(logSumExp(p.logw) - l0) / params.prec.alpha, 0.0, 1.0);
+      m *= std::clamp(std::exp(logSumExp(p.logw.data(), p.size()) - l0) / params.prec.alpha, 0.0, 1.0);
     }
     state.reset_explained = (1.0 - sr.smoothing) * state.reset_explained + sr.smoothing * m;
     if (stats.detections_used > 0)

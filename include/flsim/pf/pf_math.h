@@ -1,10 +1,14 @@
 #pragma once
-// Inlinable double-precision sin/cos and exp for the particle loops. libm's versions are
-// calls GCC cannot vectorise without -ffast-math; these are polynomials plus bit tricks, so a
+// Inlinable double-precision sin/cos and exp for the particle loops, and a log-sum-exp. libm's
+// sin/cos/exp are calls GCC cannot vectorise without -ffast-math; these are polynomials plus bit tricks, so a
 // loop over particles compiles to SIMD code, and they stay accurate to ~1e-15 (far below what
 // any weight or pose needs, and what lets the fast SE(2) projection match projectObb to 1e-9).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 namespace flsim {
 
@@ -66,6 +70,17 @@ inline double expNonPositive(double x) {
   double scale;
   std::memcpy(&scale, &bits, sizeof scale);
   return p * scale;
+}
+
+/// log sum_i exp(l_i) over n values (n > 0), stable for values far below -745 (log weights of
+/// particles 100 m off). Not for the per-update normalisation (normalizeLogWeights fuses it);
+/// for the few extra log-sums sensor resetting takes.
+inline double logSumExp(const double* l, size_t n) {
+  double mx = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) mx = std::max(mx, l[i]);
+  double sum = 0.0;
+  for (size_t i = 0; i < n; ++i) sum += std::exp(l[i] - mx);
+  return mx + std::log(sum);
 }
 
 }  // namespace flsim
