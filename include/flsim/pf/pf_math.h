@@ -1,8 +1,9 @@
 #pragma once
 // Inlinable double-precision sin/cos and exp for the particle loops, and a log-sum-exp. libm's
 // sin/cos/exp are calls GCC cannot vectorise without -ffast-math; these are polynomials plus bit
-// tricks, so a loop over particles compiles to SIMD code, and they stay accurate to ~1e-15 (far below what
-// any weight or pose needs, and what lets the fast SE(2) projection match projectObb to 1e-9).
+// tricks, so a loop over particles compiles to SIMD code, and they stay accurate to ~1e-15 (far
+// below what any weight or pose needs, and what lets the fast SE(2) projection match projectObb
+// to 1e-9).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
