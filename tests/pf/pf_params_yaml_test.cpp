@@ -57,6 +57,35 @@ TEST(PfParamsYaml, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("recovery: {alpha_slow: 0.5, alpha_fast: 0.1}").find("alpha_fast"), std::string::npos);
   EXPECT_NE(errorOf("resample: 3").find("resample"), std::string::npos);
   EXPECT_NE(errorOf("filter: {}").find("filter"), std::string::npos);
+  EXPECT_NE(errorOf("sad: {outlier_distance: -3}").find("sad.outlier_distance"), std::string::npos);
+  EXPECT_NE(errorOf("sensor_reset: {likelihood_threshold: 1.5}").find("sensor_reset.likelihood_threshold"),
+            std::string::npos);
+  EXPECT_NE(errorOf("sensor_reset: {smoothing: 0}").find("sensor_reset.smoothing"), std::string::npos);
+  EXPECT_NE(errorOf("sensor_reset: {max_fraction: .nan}").find("sensor_reset.max_fraction"), std::string::npos);
+  EXPECT_NE(errorOf("sensor_reset: {center_std_px: -1}").find("sensor_reset.center_std_px"), std::string::npos);
+  EXPECT_NE(errorOf("sensor_reset: {enabled: maybe}").find("enabled"), std::string::npos);
+  EXPECT_NE(errorOf("sensor_reset: {fraction: 0.2}").find("fraction"), std::string::npos);
+}
+
+TEST(PfParamsYaml, ReadsSensorResetAndTheOutlierCap) {
+  const PfParams p = parsePfParams(YAML::Load(R"(
+sad: {outlier_distance: 4}
+sensor_reset: {enabled: true, likelihood_threshold: 0.6, smoothing: 0.2, max_fraction: 0.5,
+               center_std_px: 3, angle_std_deg: 2}
+)"),
+                                   "run.yaml: pf");
+  EXPECT_DOUBLE_EQ(p.sad.outlier_distance, 4.0);
+  EXPECT_DOUBLE_EQ(p.sad.cap(), 4.0);
+  EXPECT_TRUE(p.sensor_reset.enabled);
+  EXPECT_DOUBLE_EQ(p.sensor_reset.likelihood_threshold, 0.6);
+  EXPECT_DOUBLE_EQ(p.sensor_reset.smoothing, 0.2);
+  EXPECT_DOUBLE_EQ(p.sensor_reset.max_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(p.sensor_reset.center_std_px, 3.0);
+  EXPECT_NEAR(p.sensor_reset.angle_std_rad, degToRad(2.0), 1e-15);
+  // Off by default: the paper's filter.
+  const PfParams d = parsePfParams(YAML::Load("{}"), "x");
+  EXPECT_FALSE(d.sensor_reset.enabled);
+  EXPECT_EQ(d.sad.outlier_distance, 0.0);
 }
 
 }  // namespace
