@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "flsim/util/error.h"
 
 namespace flsim {
 
-FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m)
+FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m,
+                   const std::vector<int>& sector_begin)
     : width_(int(model.width)), height_(int(model.height)), bins_(bins) {
   const size_t n = size_t(width_) * height_;
   cell_.assign(n, -1);
@@ -67,54 +71,127 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   std::vector<int32_t> fill(splat_begin_.begin(), splat_begin_.end() - 1);
   for (const auto& pc : pairs) splat_cells_[size_t(fill[size_t(pc.first)]++)] = pc.second;
 
-  spans_.assign(size_t(height_), {});
+  // Sector of every pixel: that of the beam bracketing its azimuth (clamped to the fan's
+  // edges outside it). Along a row the azimuth falls monotonically with u, so each sector's
+  // pixels in a row are one interval.
+  const int sectors = int(sector_begin.size()) - 1;
+  if (sectors < 1 || sector_begin.front() != 0 || sector_begin.back() != beams)
+    throw Error("fan remap: sectors must cover the beams");
+  std::vector<int> sector_of_beam(size_t(beams), 0);
+  for (int s = 0; s < sectors; ++s)
+    for (int b = sector_begin[size_t(s)]; b < sector_begin[size_t(s) + 1]; ++b) sector_of_beam[size_t(b)] = s;
+  std::vector<int> pixel_sector(n, 0);
+  for (int v = 0; v < height_; ++v)
+    for (int u = 0; u < width_; ++u) {
+      const size_t p = size_t(v) * width_ + u;
+      int b = cell_[p] >= 0 ? cell_[p] / bins : -1;
+      if (b < 0) {
+        const double theta = pixelToPolar(model, Vector2(u + 0.5, v + 0.5)).azimuth;
+        b = int(std::upper_bound(bearings.begin(), bearings.end(), theta) - bearings.begin()) - 1;
+        b = std::clamp(b, 0, beams - 1);
+      }
+      pixel_sector[p] = sector_of_beam[size_t(b)];
+    }
+  run_begin_.assign(size_t(sectors) + 1, 0);
+  std::vector<std::vector<Run>> runs{size_t(sectors)};
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_;) {
-      if (cell_[size_t(v) * width_ + u] < 0) {
-        ++u;
-        continue;
-      }
-      const int begin = u;
-      while (u < width_ && cell_[size_t(v) * width_ + u] >= 0) ++u;
-      spans_[size_t(v)].emplace_back(begin, u);
+      const size_t p = size_t(v) * width_ + u;
+      const int s = pixel_sector[p];
+      const bool inside = cell_[p] >= 0;
+      int e = u + 1;
+      while (e < width_ && pixel_sector[p + size_t(e - u)] == s && (cell_[p + size_t(e - u)] >= 0) == inside) ++e;
+      runs[size_t(s)].push_back({int32_t(p), int32_t(p + size_t(e - u)), inside ? 0 : -1});
+      u = e;
     }
+  for (int s = 0; s < sectors; ++s) {
+    run_begin_[size_t(s) + 1] = run_begin_[size_t(s)] + int32_t(runs[size_t(s)].size());
+    runs_.insert(runs_.end(), runs[size_t(s)].begin(), runs[size_t(s)].end());
+  }
+
+  slots_.assign(n * kSlots, 0);
+  std::vector<std::vector<int32_t>> overflow{size_t(sectors)};
+  for (size_t p = 0; p < n; ++p) {
+    if (cell_[p] < 0) continue;
+    const int32_t begin = splat_begin_[p], count = splat_begin_[p + 1] - begin;
+    int32_t cell = nearest_[p];
+    for (int j = 0; j < kSlots; ++j) {
+      if (j < count) cell = splat_cells_[size_t(begin + j)];
+      const int32_t offset = cell - cell_[p];
+      if (offset < INT16_MIN || offset > INT16_MAX) throw Error("fan remap: a pixel spans too many beams");
+      slots_[p * kSlots + size_t(j)] = int16_t(offset);
+    }
+    if (count > kSlots) overflow[size_t(pixel_sector[p])].push_back(int32_t(p));
+  }
+  for (Run& run : runs_) {
+    if (run.table < 0) continue;
+    run.table = int32_t(gather_cell_.size());
+    for (int32_t p = run.begin; p < run.end; ++p) {
+      gather_cell_.push_back(cell_[size_t(p)]);
+      gather_packed_.push_back(packed_[size_t(p)]);
+      for (int j = 0; j < kSlots; ++j) gather_slots_.push_back(slots_[size_t(p) * kSlots + size_t(j)]);
+    }
+  }
+  overflow_begin_.assign(size_t(sectors) + 1, 0);
+  for (int s = 0; s < sectors; ++s) {
+    overflow_begin_[size_t(s) + 1] = overflow_begin_[size_t(s)] + int32_t(overflow[size_t(s)].size());
+    overflow_.insert(overflow_.end(), overflow[size_t(s)].begin(), overflow[size_t(s)].end());
+  }
 }
 
 void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict strength, const uint16_t* __restrict pid,
                       const float* __restrict prange, uint8_t* __restrict fu8, uint16_t* __restrict fid,
-                      float* __restrict frange, int block) const {
+                      float* __restrict frange, int sector) const {
   const int32_t bins = bins_;
-  const int row_begin = block * kBlockRows, row_end = std::min(height_, row_begin + kBlockRows);
-  const size_t first = size_t(row_begin) * width_, count = size_t(row_end - row_begin) * width_;
-  std::fill(fu8 + first, fu8 + first + count, uint8_t(0));
-  std::fill(fid + first, fid + first + count, uint16_t(0));
-  std::fill(frange + first, frange + first + count, 0.0f);
+  for (int32_t i = run_begin_[size_t(sector)]; i < run_begin_[size_t(sector) + 1]; ++i) {
+    const Run& run = runs_[size_t(i)];
+    if (run.table < 0) {
+      std::fill(fu8 + run.begin, fu8 + run.end, uint8_t(0));
+      std::fill(fid + run.begin, fid + run.end, uint16_t(0));
+      std::fill(frange + run.begin, frange + run.end, 0.0f);
+      continue;
+    }
+    const int32_t* __restrict cells = gather_cell_.data() + run.table;
+    const uint32_t* __restrict packed = gather_packed_.data() + run.table;
+    const int16_t* __restrict slots = gather_slots_.data() + size_t(run.table) * kSlots;
+    for (int32_t p = run.begin, t = 0; p < run.end; ++p, ++t) {
+      const int32_t c = cells[t];
+      const uint32_t q = packed[t];
+      const int32_t wb = int32_t(q & 0xffU), wk = int32_t((q >> 8) & 0xffU);
+      const int32_t db = (q & (1U << 16)) ? bins : 0, dk = (q & (1U << 17)) ? 1 : 0;
+      // Fixed-point bilinear: weights in 1/255, rounded.
+      const int32_t top = int32_t(pu8[c]) * (255 - wk) + int32_t(pu8[c + dk]) * wk;
+      const int32_t bot = int32_t(pu8[c + db]) * (255 - wk) + int32_t(pu8[c + db + dk]) * wk;
+      fu8[p] = uint8_t((top * (255 - wb) + bot * wb + 32512) / 65025);
+      // Ground truth: the strongest echoing cell centred in the pixel, else the nearest cell.
+      // Selects, not branches: which cell wins is unpredictable.
+      int32_t best = c + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
+      float best_strength = -1.0f;
+      for (int j = 0; j < kSlots; ++j) {
+        const int32_t cell = c + slots[t * kSlots + j];
+        const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
+        const bool take = s > best_strength;
+        best_strength = take ? s : best_strength;
+        best = take ? cell : best;
+      }
+      fid[p] = pid[best];
+      frange[p] = prange[best];
+    }
+  }
+  // Pixels with more cells than slots (near the apex, where a pixel spans many beams).
   const int32_t* __restrict sb = splat_begin_.data();
   const int32_t* __restrict sc = splat_cells_.data();
-  for (int v = row_begin; v < row_end; ++v) {
-    const size_t row = size_t(v) * width_;
-    for (const auto& [u0, u1] : spans_[size_t(v)]) {
-      for (int u = u0; u < u1; ++u) {
-        const size_t p = row + u;
-        const int32_t c = cell_[p];
-        const uint32_t q = packed_[p];
-        const int32_t wb = int32_t(q & 0xffU), wk = int32_t((q >> 8) & 0xffU);
-        const int32_t db = (q & (1U << 16)) ? bins : 0, dk = (q & (1U << 17)) ? 1 : 0;
-        // Fixed-point bilinear: weights in 1/255, rounded.
-        const int32_t top = int32_t(pu8[c]) * (255 - wk) + int32_t(pu8[c + dk]) * wk;
-        const int32_t bot = int32_t(pu8[c + db]) * (255 - wk) + int32_t(pu8[c + db + dk]) * wk;
-        fu8[p] = uint8_t((top * (255 - wb) + bot * wb + 32512) / 65025);
-        // Ground truth: the strongest echoing cell centred in the pixel, else the nearest cell.
-        int32_t best = c + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
-        float best_strength = -1.0f;
-        for (int32_t i = sb[p]; i < sb[p + 1]; ++i) {
-          const int32_t cell = sc[i];
-          if (pid[cell] != 0 && strength[cell] > best_strength) best = cell, best_strength = strength[cell];
-        }
-        fid[p] = pid[best];
-        frange[p] = prange[best];
-      }
+  for (int32_t i = overflow_begin_[size_t(sector)]; i < overflow_begin_[size_t(sector) + 1]; ++i) {
+    const size_t p = size_t(overflow_[size_t(i)]);
+    const uint32_t q = packed_[p];
+    int32_t best = cell_[p] + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
+    float best_strength = -1.0f;
+    for (int32_t j = sb[p]; j < sb[p + 1]; ++j) {
+      const int32_t cell = sc[j];
+      if (pid[cell] != 0 && strength[cell] > best_strength) best = cell, best_strength = strength[cell];
     }
+    fid[p] = pid[best];
+    frange[p] = prange[best];
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,7 @@ namespace flsim {
 namespace {
 
 constexpr int kPacket = 16;
+constexpr int kSectorBeams = 16;  // beams per unit of work
 
 // One-way intensity pattern of a uniform line aperture whose -3 dB full width is `width`.
 double aperturePattern(double angle, double width) {
@@ -102,7 +104,11 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   for (size_t i = 0; i < compress_lut_.size(); ++i)
     compress_lut_[i] = uint8_t(std::lround(255.0 * std::pow(double(i) / 4095.0, im.gamma)));
 
-  remap_ = FanRemap(projection_, bearings_, bins_, res);
+  // Sectors of kSectorBeams beams: the unit of work of every stage of render().
+  const int sectors = (B + kSectorBeams - 1) / kSectorBeams;
+  sector_begin_.resize(size_t(sectors) + 1);
+  for (int s = 0; s <= sectors; ++s) sector_begin_[size_t(s)] = int(long(s) * B / sectors);
+  remap_ = FanRemap(projection_, bearings_, bins_, res, sector_begin_);
 }
 
 template <typename HitFn>
@@ -412,9 +418,20 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   const Eigen::Matrix3f R = X_MS.linear().cast<float>();
   const Eigen::Vector3f o = X_MS.translation().cast<float>();
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, B, 4), [&](const tbb::blocked_range<int>& r) {
-    for (int b = r.begin(); b != r.end(); ++b) formBeam(b, R, o, seed, frame_index, f);
-  });
+  // Every stage runs over the same sectors with the frame's affinity partitioner, so a sector's
+  // beams, their polar rows and its fan pixels are formed by the thread whose cache holds them
+  // (a stage reading another core's rows ran 1.4x slower). Only the side-lobe prefix sums cross
+  // sectors.
+  tbb::affinity_partitioner& affinity = f.affinity.get();
+  const tbb::blocked_range<int> sectors(0, remap_.sectors(), 1);
+  tbb::parallel_for(
+      sectors,
+      [&](const tbb::blocked_range<int>& r) {
+        for (int s = r.begin(); s != r.end(); ++s)
+          for (int b = sector_begin_[size_t(s)]; b < sector_begin_[size_t(s) + 1]; ++b)
+            formBeam(b, R, o, seed, frame_index, f);
+      },
+      affinity);
   if (config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0) {
     // Beam-wise prefix sums (per bin) for the side-lobe floor; split over bins.
     tbb::parallel_for(tbb::blocked_range<int>(0, bins_, 64), [&](const tbb::blocked_range<int>& r) {
@@ -427,14 +444,21 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       }
     });
   }
-  tbb::parallel_for(tbb::blocked_range<int>(0, B, 16), [&](const tbb::blocked_range<int>& r) {
-    leakAndCompress(r.begin(), r.end(), seed, frame_index, f);
-  });
-  tbb::parallel_for(tbb::blocked_range<int>(0, remap_.blocks(), 1), [&](const tbb::blocked_range<int>& r) {
-    for (int block = r.begin(); block != r.end(); ++block)
-      remap_.gather(f.polar_u8.data(), f.polar.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
-                    f.fan_instance.data(), f.fan_range.data(), block);
-  });
+  tbb::parallel_for(
+      sectors,
+      [&](const tbb::blocked_range<int>& r) {
+        for (int s = r.begin(); s != r.end(); ++s)
+          leakAndCompress(sector_begin_[size_t(s)], sector_begin_[size_t(s) + 1], seed, frame_index, f);
+      },
+      affinity);
+  tbb::parallel_for(
+      sectors,
+      [&](const tbb::blocked_range<int>& r) {
+        for (int s = r.begin(); s != r.end(); ++s)
+          remap_.gather(f.polar_u8.data(), f.polar.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
+                        f.fan_instance.data(), f.fan_range.data(), s);
+      },
+      affinity);
 }
 
 void SonarRenderer::formFanIntensity(SonarFrame& f) const {

@@ -11,8 +11,12 @@ namespace flsim {
 class FanRemap {
  public:
   FanRemap() = default;
-  /// `bearings` ascending [rad]; bins of `bin_m` metres starting at range 0.
-  FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m);
+  /// `bearings` ascending [rad]; bins of `bin_m` metres starting at range 0. The fan is split
+  /// into azimuth sectors: sector s is formed from beams [sector_begin[s], sector_begin[s + 1])
+  /// (ascending, from 0 to the number of beams), so a renderer that forms a sector's beams and
+  /// its fan pixels on one thread keeps the polar data in that thread's cache.
+  FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m,
+           const std::vector<int>& sector_begin);
 
   /// Bilinear gather of a [beam][bin] array into a [v][u] image; pixels outside the fan get 0.
   template <typename In, typename Out>
@@ -21,18 +25,17 @@ class FanRemap {
   template <typename T>
   void nearest(const T* polar, T* fan, int row_begin, int row_end) const;
 
-  /// Rows per block of gather(); blocks are independent, so they can run in parallel.
-  static constexpr int kBlockRows = 16;
-  int blocks() const { return (height_ + kBlockRows - 1) / kBlockRows; }
+  int sectors() const { return int(run_begin_.size()) - 1; }
 
-  /// Forms the three fan images of one block of rows: bilinear display values, and the
-  /// ground truth. A fan pixel is usually wider than a beam (at 10 m, 440 px span ~4 beams of
-  /// 512), so sampling ids at the nearest cell would drop thin objects; instead every polar
+  /// Forms the three fan images over one sector's pixels: bilinear display values, and the
+  /// ground truth. A fan pixel is often wider than a beam (at 5 m, one of 440 px spans 4 beams
+  /// of 512), so sampling ids at the nearest cell would drop thin objects; instead every polar
   /// cell is splatted onto the pixel holding its centre and the pixel keeps the id and range of
   /// its strongest cell (by `polar_strength`); pixels no cell centre falls in (where the polar
-  /// grid is coarser than the fan) take the nearest cell.
+  /// grid is coarser than the fan) take the nearest cell. Pixels outside the fan get 0.
+  /// Sectors are disjoint and together cover the image, so they can run in parallel.
   void gather(const uint8_t* polar_u8, const float* polar_strength, const uint16_t* polar_id, const float* polar_range,
-              uint8_t* fan_u8, uint16_t* fan_id, float* fan_range, int block) const;
+              uint8_t* fan_u8, uint16_t* fan_id, float* fan_range, int sector) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -50,13 +53,32 @@ class FanRemap {
   // 8-15 bin weight (1/255), 16 has next beam, 17 has next bin, 18 nearest is next beam,
   // 19 nearest is next bin.
   std::vector<uint32_t> packed_;
-  // Per row, the in-fan pixel runs [begin, end) (at most two: the minimum range cuts a hole
-  // round the apex), so the gather loop has no outside test.
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> spans_;
+  // Each sector's pixels as runs along rows (an image row crosses the sectors in azimuth
+  // order), each run wholly inside or outside the fan; sector s owns
+  // runs_[run_begin_[s] .. run_begin_[s + 1]).
+  struct Run {
+    int32_t begin, end;  // pixel indices [begin, end) in one row
+    int32_t table;       // inside the fan: index of pixel `begin` in the gather tables; else -1
+  };
+  std::vector<Run> runs_;
+  std::vector<int32_t> run_begin_;
   // Cells whose centre falls in each pixel, as a compressed list (pixel p owns
   // splat_cells_[splat_begin_[p] .. splat_begin_[p + 1])), in cell order.
   std::vector<int32_t> splat_begin_;
   std::vector<int32_t> splat_cells_;
+  // The same lists in the fixed-width form the gather reads: per pixel kSlots offsets from
+  // cell_, in cell order, padded by repeating the last (a repeat cannot change a strict max);
+  // a pixel no cell centre falls in holds its nearest cell, which is then the answer either
+  // way. A pixel with more than kSlots cells is finished from the lists (overflow_).
+  static constexpr int kSlots = 4;
+  std::vector<int16_t> slots_;  // [pixel][kSlots]
+  // cell_, packed_ and slots_ of the in-fan pixels in the order gather() visits them (sector by
+  // sector, run by run), so it reads its tables front to back.
+  std::vector<int32_t> gather_cell_;
+  std::vector<uint32_t> gather_packed_;
+  std::vector<int16_t> gather_slots_;
+  std::vector<int32_t> overflow_;        // pixels with more than kSlots cells, by sector
+  std::vector<int32_t> overflow_begin_;  // per sector, its first entry in overflow_
 };
 
 template <typename In, typename Out>

@@ -86,6 +86,7 @@ class SonarRenderer {
   std::vector<float> kernel_;  // azimuth main lobe taps, centred; size 2K + 1
   float sidelobe_floor_{0.0f};
   std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
+  std::vector<int> sector_begin_;      // first beam of each sector (and the beam count)
   FanRemap remap_;
 };
 

@@ -3,7 +3,10 @@
 // rendering a stream of frames allocates nothing. Polar arrays are beam-major
 // ([beam][bin], beams in ascending bearing: starboard first); fan arrays are row-major
 // ([v][u], apex at the bottom centre, starboard on the right).
+#include <tbb/partitioner.h>
+
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace flsim {
@@ -14,6 +17,20 @@ constexpr uint16_t kSeabedInstance = 1;
 constexpr uint16_t assetInstance(size_t j) {
   return static_cast<uint16_t>(2 + j);
 }
+
+/// Which thread formed which part of the last frame (a TBB affinity partitioner), so the next
+/// frame's stages run where their data already is. A copy starts afresh.
+class FrameAffinity {
+ public:
+  FrameAffinity() : partitioner_(std::make_unique<tbb::affinity_partitioner>()) {}
+  FrameAffinity(const FrameAffinity&) : FrameAffinity() {}
+  FrameAffinity& operator=(const FrameAffinity&) { return *this; }
+  ~FrameAffinity() = default;
+  tbb::affinity_partitioner& get() { return *partitioner_; }
+
+ private:
+  std::unique_ptr<tbb::affinity_partitioner> partitioner_;
+};
 
 struct SonarFrame {
   int beams{0}, bins{0}, width{0}, height{0};
@@ -29,6 +46,7 @@ struct SonarFrame {
   // Scratch (kept to avoid reallocation).
   std::vector<float> echo;            // [beam][bin] accumulated echo before leakage
   std::vector<float> prefix;          // [(beam+1)][bin] beam-wise prefix sums for side lobes
+  FrameAffinity affinity;
 
   void resize(int n_beams, int n_bins, int w, int h);
   size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
