@@ -4,7 +4,9 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "flsim/labels/obb_from_pixels.h"
 
@@ -25,13 +27,38 @@ std::vector<Isometry3> missionSonarPoses(const MissionSetup& setup) {
   return poses;
 }
 
+namespace {
+
+// Distance from q to the 2D wedge |atan2(y, x)| <= half (half < pi/2, apex at the origin).
+double distanceToWedge(const Vector2& q, double half) {
+  if (std::abs(std::atan2(q.y(), q.x())) <= half) return 0.0;
+  const Vector2 edge(std::cos(half), q.y() >= 0.0 ? std::sin(half) : -std::sin(half));
+  const double t = q.dot(edge);
+  return t <= 0.0 ? q.norm() : (q - t * edge).norm();
+}
+
+}  // namespace
+
 bool assetsCanAppear(const MissionSetup& setup, const Isometry3& X_MS) {
   const Scene& scene = setup.scene();
-  const Vector3 p = X_MS.translation();
+  const SonarConfig& sonar = setup.sonar();
+  const Isometry3 X_SM = X_MS.inverse();
+  // Rays reach half a beam width beyond the outer bearings; one full spacing is a safe margin.
+  const std::vector<double>& bearings = setup.renderer().bearings();
+  const double spacing = bearings.size() > 1 ? (bearings.back() - bearings.front()) / double(bearings.size() - 1)
+                                             : sonar.horizontal_fov_rad;
+  const double half_fov = std::min(0.5 * sonar.horizontal_fov_rad + spacing, 0.5 * kPi - 1e-6);
+  const double half_aperture = 0.5 * sonar.vertical_aperture_rad;
   for (size_t j = 0; j < scene.assets.size(); ++j) {
-    const Vector3 d = scene.assets[j].pose().translation() - p;
-    const double reach = setup.sonar().max_range_m + setup.assetRadii()[j];
-    if (d.x() * d.x() + d.y() * d.y() <= reach * reach) return true;
+    const Vector3 c = X_SM * scene.assets[j].pose().translation();
+    const double rho = setup.assetRadii()[j], d = c.norm();
+    if (d > sonar.max_range_m + rho) continue;  // beyond the slant range
+    if (d <= rho) return true;                   // the sonar is inside the sphere
+    if (distanceToWedge(Vector2(c.x(), c.y()), half_fov) > rho) continue;
+    // Elevation band |phi| <= a: a point at elevation phi > a lies d sin(phi - a) from it.
+    const double phi = std::atan2(std::abs(c.z()), std::hypot(c.x(), c.y()));
+    if (phi > half_aperture && d * std::sin(std::min(phi - half_aperture, 0.5 * kPi)) > rho) continue;
+    return true;
   }
   return false;
 }

@@ -29,7 +29,7 @@ MissionSetup::MissionSetup(Mission mission, Scene scene, SonarConfig sonar, std:
     m.class_id = ids[j];
     map_.push_back(m);
     double r = 0.5 * a.footprint_m.norm();
-    for (const Eigen::Vector3f& v : a.mesh.vertices) r = std::max(r, double(std::hypot(v.x(), v.y())));
+    for (const Eigen::Vector3f& v : a.mesh.vertices) r = std::max(r, double(v.norm()));
     radii_.push_back(r);
   }
 }

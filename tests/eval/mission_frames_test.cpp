@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include "../mission/mission_test_util.h"
+#include "flsim/labels/obb_from_pixels.h"
 #include "flsim/mission/mission_run.h"
 #include "flsim/util/error.h"
 
@@ -36,6 +37,38 @@ void expectIdentical(const MissionResult& a, const MissionResult& b) {
     ASSERT_EQ(s.prec_applied, t.prec_applied) << i;
     ASSERT_EQ(s.rendered, t.rendered) << i;
   }
+}
+
+// The render rule may only skip frames without asset pixels: from sonar poses all round the
+// wellhead (inside, outside and at the edges of the fan, above and level), every frame the rule
+// skips renders no asset pixel, and the rule does skip the ones facing away.
+TEST(MissionFrames, RenderRuleNeverSkipsAFrameShowingAnAsset) {
+  const auto setup = testing::tinyMission();
+  const Scene& scene = setup->scene();
+  const Vector3 c = scene.assets[1].pose().translation();  // the wellhead
+  const Isometry3 X_BS = setup->sonar().mountPose();
+  SonarFrame frame;
+  int skipped = 0, shown = 0;
+  for (int i = 0; i < 240; ++i) {
+    const double bearing = 2.0 * kPi * i / 240.0;              // of the sonar from the asset
+    const double dist = 2.0 + 20.0 * ((i * 7) % 24) / 23.0;    // 2 .. 22 m: across R_max = 20 m
+    const double look = bearing + kPi + degToRad(5.0 * ((i * 5) % 37) - 90.0);  // +-90 deg off the asset
+    Pose3 p;
+    p.x = c.x() + dist * std::cos(bearing);
+    p.y = c.y() + dist * std::sin(bearing);
+    p.z = scene.seabedZ() + (i % 2 ? 3.0 : 8.0);
+    p.yaw = look;
+    const Isometry3 X_MS = p.toIsometry() * X_BS;
+    setup->renderer().render(X_MS, 1, uint64_t(i), frame);
+    const long pixels = assetPixelCounts(frame, scene.assets.size())[1];
+    if (!assetsCanAppear(*setup, X_MS)) {
+      ++skipped;
+      EXPECT_EQ(pixels, 0) << "pose " << i;
+    }
+    shown += pixels > 0;
+  }
+  EXPECT_GT(skipped, 60);  // facing away or too far
+  EXPECT_GT(shown, 40);
 }
 
 TEST(MissionFrames, CachedRunEqualsRenderedRunBitForBit) {

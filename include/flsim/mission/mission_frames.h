@@ -24,8 +24,11 @@ struct MissionFrames {
 /// times the mount), as runMission computes it.
 std::vector<Isometry3> missionSonarPoses(const MissionSetup& setup);
 
-/// True when some asset of the scene can show pixels in a frame seen from X_MS: its origin is
-/// within R_max plus its mesh radius of the sonar, horizontally (runMission's render rule).
+/// True when some asset of the scene can show pixels in a frame seen from X_MS: its bounding
+/// sphere (assetRadii) meets the volume the sonar's rays sweep, that is the slant range R_max,
+/// the azimuth wedge |theta| <= FoV/2 plus one beam spacing and the elevation band
+/// |phi| <= aperture/2 (runMission's render rule). Each test is exact for its own set, so the
+/// rule is conservative: it never skips a frame in which a ray could hit an asset.
 bool assetsCanAppear(const MissionSetup& setup, const Isometry3& X_MS);
 
 /// Renders every frame of the mission in which an asset can appear (frames in parallel, TBB)

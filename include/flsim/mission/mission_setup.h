@@ -34,8 +34,8 @@ class MissionSetup {
   /// The filter's map: every asset's pose, footprint and detector class (scene order).
   const std::vector<MapAsset>& mapAssets() const { return map_; }
   const std::vector<std::string>& detectorClasses() const { return classes_; }
-  /// [m] horizontal radius of each asset's mesh around its origin: beyond R_max plus this no
-  /// pixel of the asset can appear in a frame.
+  /// [m] radius of a sphere about each asset's origin that holds its mesh (and footprint): an
+  /// asset whose sphere misses the sonar's view volume cannot show a pixel.
   const std::vector<double>& assetRadii() const { return radii_; }
 
  private:
