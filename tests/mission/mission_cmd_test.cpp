@@ -57,10 +57,24 @@ TEST_F(MissionCmd, WritesEveryFileAndFrames) {
   for (const auto& e : fs::directory_iterator(out / "frames")) frames += e.path().extension() == ".png";
   EXPECT_EQ(frames, m["frames"].get<size_t>());
   EXPECT_NE(out_.find("flsim mission: short, tracking, sad, N = 300, seed 3"), std::string::npos) << out_;
-  // Same inputs, same records.
+  // Same inputs, same records, whether or not every frame is rendered for --frames (only the
+  // last column, `rendered`, may differ: without it frames no asset can appear in are skipped).
   const fs::path again = dir_ / "again";
   ASSERT_EQ(run(base() + " --out '" + again.string() + "' --mode tracking --obs sad --particles 300 --seed 3"), 0);
-  EXPECT_EQ(readFile(out / "steps.csv"), readFile(again / "steps.csv"));
+  const auto withoutRendered = [](const std::string& csv) {
+    std::string kept;
+    size_t begin = 0;
+    while (begin < csv.size()) {
+      const size_t end = csv.find('\n', begin);
+      const std::string line = csv.substr(begin, end - begin);
+      kept += line.substr(0, line.rfind(',')) + "\n";
+      begin = end == std::string::npos ? csv.size() : end + 1;
+    }
+    return kept;
+  };
+  const std::string steps = readFile(out / "steps.csv");
+  ASSERT_NE(steps.find(",rendered\n"), std::string::npos);
+  EXPECT_EQ(withoutRendered(steps), withoutRendered(readFile(again / "steps.csv")));
   EXPECT_EQ(readFile(out / "est.tum"), readFile(again / "est.tum"));
 }
 
