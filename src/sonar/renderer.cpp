@@ -108,6 +108,9 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   const int sectors = (B + kSectorBeams - 1) / kSectorBeams;
   sector_begin_.resize(size_t(sectors) + 1);
   for (int s = 0; s <= sectors; ++s) sector_begin_[size_t(s)] = int(long(s) * B / sectors);
+  sector_of_beam_.resize(size_t(B));
+  for (int s = 0; s < sectors; ++s)
+    for (int b = sector_begin_[size_t(s)]; b < sector_begin_[size_t(s) + 1]; ++b) sector_of_beam_[size_t(b)] = s;
   remap_ = FanRemap(projection_, bearings_, bins_, res, sector_begin_);
 }
 
@@ -366,6 +369,30 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   const float* __restrict tvg = tvg_.data();
   const uint8_t* __restrict lut = compress_lut_.data();
   const int n = bins_;  // a local: stores through int32_t* must not force reloads of a member
+  // The side-lobe floor of beam b sums the echo of beams [b - S, b + S] (clipped): a window sum
+  // started at b0 from whole-sector sums where it can, then slid beam by beam (restarted every
+  // sector, so rounding does not build up and does not depend on how sectors meet threads).
+  const bool floor_on = im.azimuth_leakage && S > 0;
+  thread_local std::vector<float> window_row;
+  float* __restrict window = nullptr;
+  if (floor_on) {
+    window_row.assign(size_t(n), 0.0f);
+    window = window_row.data();
+    const int lo = std::max(0, b0 - S), hi = std::min(B - 1, b0 + S);
+    for (int bb = lo; bb <= hi;) {
+      const int sector = sector_of_beam_[size_t(bb)];
+      const int end = sector_begin_[size_t(sector) + 1];
+      const float* __restrict src;
+      if (bb == sector_begin_[size_t(sector)] && end - 1 <= hi) {
+        src = &f.sector_sums[size_t(sector) * n];
+        bb = end;
+      } else {
+        src = &f.echo[size_t(bb) * n];
+        ++bb;
+      }
+      for (int k = 0; k < n; ++k) window[k] += src[k];
+    }
+  }
   for (int b = b0; b < b1; ++b) {
     float* __restrict acc = &f.polar[size_t(b) * n];
     // Main lobe: weighted sum of neighbouring beams (vectorises over bins).
@@ -377,12 +404,20 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
       const float* __restrict src = &f.echo[size_t(bb) * n];
       for (int k = 0; k < n; ++k) acc[k] += w * src[k];
     }
-    // Side-lobe floor over +-S beams from the prefix sums.
-    if (im.azimuth_leakage && S > 0) {
-      const float* hi = &f.prefix[size_t(std::min(B, b + S + 1)) * n];
-      const float* lo = &f.prefix[size_t(std::max(0, b - S)) * n];
+    // Side-lobe floor over the +-S beams, from the running window sum.
+    if (floor_on) {
+      if (b > b0) {  // slide the window from b - 1 to b
+        if (b + S < B) {
+          const float* __restrict add = &f.echo[size_t(b + S) * n];
+          for (int k = 0; k < n; ++k) window[k] += add[k];
+        }
+        if (b - S - 1 >= 0) {
+          const float* __restrict sub = &f.echo[size_t(b - S - 1) * n];
+          for (int k = 0; k < n; ++k) window[k] -= sub[k];
+        }
+      }
       const float floor_w = sidelobe_floor_;
-      for (int k = 0; k < n; ++k) acc[k] += floor_w * (hi[k] - lo[k]);
+      for (int k = 0; k < n; ++k) acc[k] += floor_w * window[k];
     }
     // Receiver noise (before TVG, as in hardware), TVG, then log compression to 8 bit.
     if (noise_mean > 0.0f) {
@@ -420,30 +455,29 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
 
   // Every stage runs over the same sectors with the frame's affinity partitioner, so a sector's
   // beams, their polar rows and its fan pixels are formed by the thread whose cache holds them
-  // (a stage reading another core's rows ran 1.4x slower). Only the side-lobe prefix sums cross
-  // sectors.
+  // (a stage reading another core's rows ran 1.4x slower). Only the side-lobe windows and the
+  // azimuth kernel reach into other sectors.
   tbb::affinity_partitioner& affinity = f.affinity.get();
+  const bool sidelobes = config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0;
+  f.sector_sums.resize(size_t(remap_.sectors()) * bins_);
   const tbb::blocked_range<int> sectors(0, remap_.sectors(), 1);
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
-        for (int s = r.begin(); s != r.end(); ++s)
-          for (int b = sector_begin_[size_t(s)]; b < sector_begin_[size_t(s) + 1]; ++b)
-            formBeam(b, R, o, seed, frame_index, f);
+        for (int s = r.begin(); s != r.end(); ++s) {
+          const int b0 = sector_begin_[size_t(s)], b1 = sector_begin_[size_t(s) + 1];
+          for (int b = b0; b < b1; ++b) formBeam(b, R, o, seed, frame_index, f);
+          if (sidelobes) {  // the sector's echo summed over its beams, for the side-lobe windows
+            float* __restrict sum = &f.sector_sums[size_t(s) * bins_];
+            std::copy_n(&f.echo[size_t(b0) * bins_], bins_, sum);
+            for (int b = b0 + 1; b < b1; ++b) {
+              const float* __restrict src = &f.echo[size_t(b) * bins_];
+              for (int k = 0; k < bins_; ++k) sum[k] += src[k];
+            }
+          }
+        }
       },
       affinity);
-  if (config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0) {
-    // Beam-wise prefix sums (per bin) for the side-lobe floor; split over bins.
-    tbb::parallel_for(tbb::blocked_range<int>(0, bins_, 64), [&](const tbb::blocked_range<int>& r) {
-      for (int k = r.begin(); k != r.end(); ++k) f.prefix[size_t(k)] = 0.0f;
-      for (int b = 0; b < B; ++b) {
-        const float* src = &f.echo[size_t(b) * bins_];
-        const float* prev = &f.prefix[size_t(b) * bins_];
-        float* dst = &f.prefix[size_t(b + 1) * bins_];
-        for (int k = r.begin(); k != r.end(); ++k) dst[k] = prev[k] + src[k];
-      }
-    });
-  }
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
@@ -475,7 +509,6 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   polar_instance.assign(np, 0);
   polar_range.assign(np, 0.0f);
   echo.assign(np, 0.0f);
-  prefix.assign(size_t(beams + 1) * bins, 0.0f);
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);

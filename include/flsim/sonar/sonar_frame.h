@@ -45,7 +45,7 @@ struct SonarFrame {
 
   // Scratch (kept to avoid reallocation).
   std::vector<float> echo;            // [beam][bin] accumulated echo before leakage
-  std::vector<float> prefix;          // [(beam+1)][bin] beam-wise prefix sums for side lobes
+  std::vector<float> sector_sums;     // [sector][bin] echo summed over each sector's beams
   FrameAffinity affinity;
 
   void resize(int n_beams, int n_bins, int w, int h);
