@@ -1,13 +1,26 @@
 #include "flsim/labels/obb_from_pixels.h"
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 namespace flsim {
 
 std::vector<long> assetPixelCounts(const SonarFrame& f, size_t assets) {
   std::vector<long> counts(assets, 0);
-  for (uint16_t id : f.fan_instance)
-    if (id >= 2 && size_t(id - 2) < assets) ++counts[size_t(id - 2)];
+  // Asset pixels are a small share of a frame: blocks without any (no id above the seabed's,
+  // found by a max that vectorises) are skipped whole.
+  constexpr size_t kBlock = 64;
+  const uint16_t* ids = f.fan_instance.data();
+  const size_t n = f.fan_instance.size();
+  for (size_t b = 0; b < n; b += kBlock) {
+    const size_t e = std::min(n, b + kBlock);
+    uint16_t top = 0;
+    for (size_t i = b; i < e; ++i) top = std::max(top, ids[i]);
+    if (top < 2) continue;
+    for (size_t i = b; i < e; ++i)
+      if (ids[i] >= 2 && size_t(ids[i] - 2) < assets) ++counts[size_t(ids[i] - 2)];
+  }
   return counts;
 }
 

@@ -17,6 +17,17 @@ namespace {
 constexpr int kPacket = 16;
 constexpr int kSectorBeams = 16;  // beams per unit of work
 
+// 16 floats in one (GCC/Clang) vector: one AVX-512 register, two AVX ones.
+using Vec16 = float __attribute__((vector_size(64)));
+Vec16 load16(const float* p) {
+  Vec16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+void store16(float* p, const Vec16& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
 // One-way intensity pattern of a uniform line aperture whose -3 dB full width is `width`.
 double aperturePattern(double angle, double width) {
   const double x = 0.44295 * angle / (width / 2);  // sinc^2(0.443) = 0.5
@@ -393,31 +404,51 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
       for (int k = 0; k < n; ++k) window[k] += src[k];
     }
   }
+  struct Tap {
+    float w;
+    const float* row;
+  };
+  thread_local std::vector<Tap> taps;
   for (int b = b0; b < b1; ++b) {
     float* __restrict acc = &f.polar[size_t(b) * n];
-    // Main lobe: weighted sum of neighbouring beams (vectorises over bins).
-    std::fill(acc, acc + n, 0.0f);
-    for (int d = -K; d <= K; ++d) {
-      const int bb = b + d;
-      if (bb < 0 || bb >= B) continue;
-      const float w = kernel_[size_t(d + K)];
-      const float* __restrict src = &f.echo[size_t(bb) * n];
-      for (int k = 0; k < n; ++k) acc[k] += w * src[k];
-    }
-    // Side-lobe floor over the +-S beams, from the running window sum.
-    if (floor_on) {
-      if (b > b0) {  // slide the window from b - 1 to b
-        if (b + S < B) {
-          const float* __restrict add = &f.echo[size_t(b + S) * n];
-          for (int k = 0; k < n; ++k) window[k] += add[k];
-        }
-        if (b - S - 1 >= 0) {
-          const float* __restrict sub = &f.echo[size_t(b - S - 1) * n];
-          for (int k = 0; k < n; ++k) window[k] -= sub[k];
-        }
+    // Main lobe (a weighted sum of the neighbouring beams) plus the side-lobe floor (after the
+    // window slides from b - 1 to b), 16 bins to a vector and 32 at a time, so the sums stay in
+    // registers across the taps.
+    taps.clear();
+    for (int d = -K; d <= K; ++d)
+      if (b + d >= 0 && b + d < B) taps.push_back({kernel_[size_t(d + K)], &f.echo[size_t(b + d) * n]});
+    const bool slide = floor_on && b > b0;
+    const float* __restrict add = slide && b + S < B ? &f.echo[size_t(b + S) * n] : nullptr;
+    const float* __restrict sub = slide && b - S - 1 >= 0 ? &f.echo[size_t(b - S - 1) * n] : nullptr;
+    const float floor_w = sidelobe_floor_;
+    int i = 0;
+    for (; i + 32 <= n; i += 32) {
+      Vec16 s0 = {}, s1 = {};
+      for (const Tap& tap : taps) {
+        s0 += tap.w * load16(tap.row + i);
+        s1 += tap.w * load16(tap.row + i + 16);
       }
-      const float floor_w = sidelobe_floor_;
-      for (int k = 0; k < n; ++k) acc[k] += floor_w * window[k];
+      if (floor_on) {
+        Vec16 w0 = load16(window + i), w1 = load16(window + i + 16);
+        if (add) w0 += load16(add + i), w1 += load16(add + i + 16);
+        if (sub) w0 -= load16(sub + i), w1 -= load16(sub + i + 16);
+        store16(window + i, w0);
+        store16(window + i + 16, w1);
+        s0 += floor_w * w0;
+        s1 += floor_w * w1;
+      }
+      store16(acc + i, s0);
+      store16(acc + i + 16, s1);
+    }
+    for (; i < n; ++i) {
+      float sum = 0.0f;
+      for (const Tap& tap : taps) sum += tap.w * tap.row[i];
+      if (floor_on) {
+        if (add) window[i] += add[i];
+        if (sub) window[i] -= sub[i];
+        sum += floor_w * window[i];
+      }
+      acc[i] = sum;
     }
     // Receiver noise (before TVG, as in hardware), TVG, then log compression to 8 bit.
     if (noise_mean > 0.0f) {
