@@ -27,6 +27,24 @@ void unite(std::vector<uint32_t>& parent, uint32_t a, uint32_t b) {
   parent[a] = b;  // the lower cell index becomes the root: deterministic
 }
 
+// Sorts (key, index) pairs by key, keeping the given order among equal keys (so pairs built in
+// index order end up ordered exactly as std::sort orders them): LSD radix sort, 8 bits a pass,
+// over the bits in which the keys differ. Keys are non-negative.
+void sortByKey(std::vector<std::pair<int64_t, uint32_t>>& v, std::vector<std::pair<int64_t, uint32_t>>& tmp) {
+  if (v.size() < 2) return;
+  int64_t lo = v.front().first, hi = lo;
+  for (const auto& e : v) lo = std::min(lo, e.first), hi = std::max(hi, e.first);
+  const uint64_t span = uint64_t(hi - lo);
+  tmp.resize(v.size());
+  for (int shift = 0; shift < 64 && (span >> shift) != 0; shift += 8) {
+    size_t count[257] = {};
+    for (const auto& e : v) ++count[((uint64_t(e.first - lo) >> shift) & 0xffU) + 1];
+    for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+    for (const auto& e : v) tmp[count[(uint64_t(e.first - lo) >> shift) & 0xffU]++] = e;
+    v.swap(tmp);
+  }
+}
+
 }  // namespace
 
 void estimatePose(const ParticleSet& p, const EstimateParams& params, EstimateScratch& sc, PoseEstimate& out) {
@@ -54,7 +72,7 @@ void estimatePose(const ParticleSet& p, const EstimateParams& params, EstimateSc
     const int64_t it = std::clamp<int64_t>(int64_t(std::floor((wrapAngle(p.yaw[i]) + kPi) * inv_yaw)), 0, n_yaw - 1);
     sc.keyed[i] = {makeKey(ix, iy, it), uint32_t(i)};
   }
-  std::sort(sc.keyed.begin(), sc.keyed.end());
+  sortByKey(sc.keyed, sc.keyed_tmp);
 
   // Occupied cells.
   sc.cell_key.clear();

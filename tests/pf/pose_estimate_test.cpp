@@ -47,6 +47,45 @@ TEST(PoseEstimate, PicksTheHeaviestOfTwoSymmetricModes) {
   EXPECT_NEAR(est.covariance(0, 1), 0.0, 0.01);
 }
 
+// Modes kilometres apart (cell keys that differ in their high bytes) and particles in any order:
+// the clusters, their weights and means are the same, and equal to the order-free truth.
+TEST(PoseEstimate, ModesDoNotDependOnParticleOrderOrDistance) {
+  std::mt19937_64 gen(5);
+  ParticleSet p;
+  const Pose2 c[3] = {{-3100.0, 2700.0, 3.1}, {12.0, -8.0, -1.0}, {2900.0, -3050.0, 0.2}};
+  addCloud(p, 500, c[0], 0.2, 0.01, 0.0, gen);
+  addCloud(p, 300, c[1], 0.2, 0.01, 0.0, gen);
+  addCloud(p, 700, c[2], 0.2, 0.01, 0.0, gen);
+  PoseEstimate est;
+  EstimateScratch scratch;
+  estimatePose(p, EstimateParams{}, scratch, est);
+  ASSERT_EQ(est.clusters, 3u);
+  ASSERT_EQ(est.modes.size(), 3u);
+  const int order[3] = {2, 0, 1};  // heaviest first
+  for (int k = 0; k < 3; ++k) {
+    const Pose2& truth = c[order[k]];
+    EXPECT_NEAR(est.modes[size_t(k)].weight, (k == 0 ? 700.0 : k == 1 ? 500.0 : 300.0) / 1500.0, 1e-12);
+    EXPECT_NEAR(est.modes[size_t(k)].mean.x, truth.x, 0.05);
+    EXPECT_NEAR(est.modes[size_t(k)].mean.y, truth.y, 0.05);
+    EXPECT_NEAR(wrapAngle(est.modes[size_t(k)].mean.yaw - truth.yaw), 0.0, 0.01);
+  }
+  // Reversed particle order: the same clusters with the same sums (to rounding).
+  ParticleSet q;
+  for (size_t i = p.size(); i-- > 0;) {
+    q.resize(q.size() + 1);
+    q.setPose(q.size() - 1, {p.x[i], p.y[i], p.yaw[i]});
+    q.logw.back() = p.logw[i];
+  }
+  PoseEstimate rev;
+  estimatePose(q, EstimateParams{}, scratch, rev);
+  ASSERT_EQ(rev.clusters, 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(rev.modes[k].particles, est.modes[k].particles);
+    EXPECT_NEAR(rev.modes[k].mean.x, est.modes[k].mean.x, 1e-9);
+    EXPECT_NEAR(rev.modes[k].mean.y, est.modes[k].mean.y, 1e-9);
+  }
+}
+
 TEST(PoseEstimate, FewerParticlesCanBeTheHeavierMode) {
   std::mt19937_64 gen(2);
   ParticleSet p;

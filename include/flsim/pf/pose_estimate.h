@@ -36,6 +36,7 @@ struct EstimateScratch {
     uint32_t root;
   };
   std::vector<std::pair<int64_t, uint32_t>> keyed;  // (cell key, particle), sorted
+  std::vector<std::pair<int64_t, uint32_t>> keyed_tmp;
   std::vector<int64_t> cell_key;
   std::vector<uint32_t> cell_begin, parent;
   std::vector<double> w;
