@@ -9,8 +9,7 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
   const int n = kSize;
   const bool ripples = spec.ripple_wavelength_m > 0.0 && spec.ripple_slope > 0.0;
   if (spec.roughness <= 0.0 && !ripples) return;
-  sx_.assign(size_t(n) * n, 0.0f);
-  sy_.assign(size_t(n) * n, 0.0f);
+  slope_.assign(2 * size_t(n) * n, 0.0f);
 
   if (spec.roughness > 0.0) {
     // Spectral synthesis: a random-phase, isotropic von Karman spectrum
@@ -42,8 +41,8 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
     const double scale = spec.roughness / std::sqrt(sum2 / double(n) / double(n));
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        sx_[size_t(j) * n + i] = static_cast<float>(sx.at<double>(j, i) * scale);
-        sy_[size_t(j) * n + i] = static_cast<float>(sy.at<double>(j, i) * scale);
+        slope_[2 * (size_t(j) * n + i)] = static_cast<float>(sx.at<double>(j, i) * scale);
+        slope_[2 * (size_t(j) * n + i) + 1] = static_cast<float>(sy.at<double>(j, i) * scale);
       }
     noise_rms_ = spec.roughness;
   }
@@ -60,8 +59,8 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
           const double c = spec.ripple_slope * std::cos(kx * x * kCellM + ky * y * kCellM);
-          sx_[size_t(y) * n + x] += static_cast<float>(c * kx / k);
-          sy_[size_t(y) * n + x] += static_cast<float>(c * ky / k);
+          slope_[2 * (size_t(y) * n + x)] += static_cast<float>(c * kx / k);
+          slope_[2 * (size_t(y) * n + x) + 1] += static_cast<float>(c * ky / k);
         }
     }
   }

@@ -22,7 +22,7 @@ class SeabedTexture {
   /// Slope (dh/dx, dh/dy) of the micro-relief at map position (x, y); bilinear, thread-safe.
   void slope(float x, float y, float& sx, float& sy) const {
     sx = sy = 0.0f;
-    if (!sx_.empty()) {
+    if (!slope_.empty()) {
       const float fx = x * kInvCell, fy = y * kInvCell;
       const float flx = std::floor(fx), fly = std::floor(fy);
       const float ax = fx - flx, ay = fy - fly;
@@ -31,8 +31,9 @@ class SeabedTexture {
       const int jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
       const size_t a = size_t(iy) * kSize + ix, b = size_t(iy) * kSize + jx;
       const size_t c = size_t(jy) * kSize + ix, d = size_t(jy) * kSize + jx;
-      sx = lerp2(sx_[a], sx_[b], sx_[c], sx_[d], ax, ay);
-      sy = lerp2(sy_[a], sy_[b], sy_[c], sy_[d], ax, ay);
+      const float* t = slope_.data();
+      sx = lerp2(t[2 * a], t[2 * b], t[2 * c], t[2 * d], ax, ay);
+      sy = lerp2(t[2 * a + 1], t[2 * b + 1], t[2 * c + 1], t[2 * d + 1], ax, ay);
     }
   }
 
@@ -46,7 +47,8 @@ class SeabedTexture {
     return top + (bot - top) * ay;
   }
 
-  std::vector<float> sx_, sy_;  // kSize x kSize, row-major (y rows)
+  // kSize x kSize (dh/dx, dh/dy) pairs, row-major (y rows): a lookup's two slopes share lines.
+  std::vector<float> slope_;
   double noise_rms_{0.0};
 };
 
