@@ -13,9 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/read_file.h"
+
 namespace fs = std::filesystem;
 
 namespace {
+
+using flsim::testing::readFile;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -23,13 +27,6 @@ struct RunResult {
   int exit_code{-1};
   std::string out, err;
 };
-
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 std::string quote(const std::string& s) {
   std::string q = "'";

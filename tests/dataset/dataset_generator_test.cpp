@@ -91,7 +91,7 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
     }
     for (const auto& e : fs::directory_iterator(lbl_dir)) {
       label_stems.insert(e.path().stem().string());
-      const auto lines = linesOf(test::readBytes(e.path()));
+      const auto lines = linesOf(test::readFile(e.path()));
       empty_labels += lines.empty();
       std::set<std::string> unique(lines.begin(), lines.end());
       EXPECT_EQ(unique.size(), lines.size()) << "duplicate rows in " << e.path();
@@ -129,7 +129,7 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
         const std::string stem = f.path().stem().string();
         ++seen[stem];
         EXPECT_EQ(image_split[stem], split) << stem;
-        EXPECT_EQ(test::readBytes(f.path()), test::readBytes(d / "detect" / "images" / split / (stem + ".png")));
+        EXPECT_EQ(test::readFile(f.path()), test::readFile(d / "detect" / "images" / split / (stem + ".png")));
       }
     }
   EXPECT_EQ(long(seen.size()), images);
@@ -137,11 +137,11 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
   std::vector<std::string> sorted = region_names;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(sorted, region_names);
-  EXPECT_EQ(linesOf(test::readBytes(d / "classify" / "classes.txt")).size(), region_names.size());
+  EXPECT_EQ(linesOf(test::readFile(d / "classify" / "classes.txt")).size(), region_names.size());
 
   // metadata.jsonl: one line per image, with poses, OBBs, visibility and the region class; none
   // images have empty label files and sit in the none folder.
-  const auto meta = linesOf(test::readBytes(d / "metadata.jsonl"));
+  const auto meta = linesOf(test::readFile(d / "metadata.jsonl"));
   ASSERT_EQ(long(meta.size()), images);
   long none = 0;
   for (const auto& line : meta) {
@@ -168,7 +168,7 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
   EXPECT_GT(none, 3);
 
   // manifest.json: per-split counts add up; discards and the state are recorded.
-  const json man = json::parse(test::readBytes(d / "manifest.json"));
+  const json man = json::parse(test::readFile(d / "manifest.json"));
   EXPECT_TRUE(man["state"]["complete"].get<bool>());
   EXPECT_EQ(man["config"]["seed"], 7);
   EXPECT_TRUE(man.contains("flsim_version"));
@@ -231,7 +231,7 @@ TEST_F(DatasetRun, ResumeAfterAnInterruptionGivesTheSameBytes) {
   for (const auto& e : fs::directory_iterator(parts)) done.push_back(e.path());
   ASSERT_EQ(done.size(), 9u);
   std::sort(done.begin(), done.end());
-  const json victim = json::parse(test::readBytes(done[0]));
+  const json victim = json::parse(test::readFile(done[0]));
   fs::remove(done[0]);
   if (victim.contains("file")) writeFileAtomic(d / victim["file"].get<std::string>(), "not a png");
   writeFileAtomic(d / "detect" / "images" / "train" / "x.png.tmp-424242", "half");
@@ -281,7 +281,7 @@ TEST_F(DatasetRun, ShardsMergeIntoTheBytesOfOneRun) {
       ++total;
     }
   }
-  const json ref = json::parse(test::readBytes(dir / "reference" / "manifest.json"));
+  const json ref = json::parse(test::readFile(dir / "reference" / "manifest.json"));
   EXPECT_EQ(total, ref["state"]["planned"].get<long>());
 
   // Bad merges fail before writing anything.
@@ -353,8 +353,8 @@ CliRun flsim(const std::string& args, const fs::path& dir) {
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::readBytes(o);
-  r.err = test::readBytes(e);
+  r.out = test::readFile(o);
+  r.err = test::readFile(e);
   return r;
 }
 
@@ -401,7 +401,7 @@ TEST(DatasetCli, KilledRunResumesAndShardsMergeToTheSameBytes) {
   EXPECT_NE(ref.out.find("complete"), std::string::npos) << ref.out;
   EXPECT_NE(ref.err.find("flsim dataset: "), std::string::npos) << ref.err;  // plain progress lines
   fs::rename(d, dir / "reference");
-  const long planned = json::parse(test::readBytes(dir / "reference" / "manifest.json"))["state"]["planned"];
+  const long planned = json::parse(test::readFile(dir / "reference" / "manifest.json"))["state"]["planned"];
   ASSERT_GT(planned, 300);
 
   // Kill -9 a single-threaded run once it has finished some images, at whatever moment.

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/read_file.h"
 #include "flsim/dataset/dataset_config.h"
 #include "flsim/scene/scene.h"
 #include "flsim/sonar/sonar_config.h"
@@ -81,19 +82,14 @@ inline fs::path testDir(const std::string& suffix = "") {
   return d;
 }
 
-inline std::string readBytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using flsim::testing::readFile;
 
 /// Every entry under `root` (relative path -> file bytes, or "<dir>" for directories).
 inline std::map<std::string, std::string> treeOf(const fs::path& root) {
   std::map<std::string, std::string> t;
   for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
     const std::string rel = fs::relative(it->path(), root).string();
-    t[rel] = it->is_directory() ? std::string("<dir>") : readBytes(it->path());
+    t[rel] = it->is_directory() ? std::string("<dir>") : readFile(it->path());
   }
   return t;
 }

@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "../mission/mission_test_util.h"
+#include "../support/read_file.h"
 #include "flsim/eval/eval_report.h"
 #include "flsim/util/error.h"
 
@@ -26,12 +27,7 @@ namespace fs = std::filesystem;
 namespace flsim {
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using flsim::testing::readFile;
 
 // Every file of a directory (recursively) except timing.json, by relative path.
 std::map<std::string, std::string> filesOf(const fs::path& dir) {

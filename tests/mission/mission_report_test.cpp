@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/read_file.h"
 #include "flsim/nav/trajectory_io.h"
 #include "flsim/util/image_io.h"
 #include "mission_test_util.h"
@@ -17,12 +18,7 @@ namespace fs = std::filesystem;
 namespace flsim {
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using flsim::testing::readFile;
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;

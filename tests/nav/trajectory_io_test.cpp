@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/read_file.h"
 #include "flsim/util/error.h"
 #include "nav_test_util.h"
 
@@ -16,6 +17,8 @@ namespace fs = std::filesystem;
 
 namespace flsim {
 namespace {
+
+using flsim::testing::readFile;
 
 class TrajectoryIo : public ::testing::Test {
  protected:
@@ -35,13 +38,6 @@ std::vector<StampedPose> samplePoses() {
   for (int i = 0; i < 50; ++i)
     p.push_back({0.05 * i, Pose2{1.5 * i - 20.0, -0.25 * i, -7.0 + 0.3 * i}, -27.0 + 0.01 * i});
   return p;
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 TEST_F(TrajectoryIo, TumHasEightFieldsAndAUnitYawQuaternion) {
@@ -84,7 +80,7 @@ TEST_F(TrajectoryIo, RoundTripsTumAndCsv) {
       EXPECT_NEAR(wrapAngle(back[i].pose.yaw - poses[i].pose.yaw), 0.0, 1e-8) << name;
     }
   }
-  EXPECT_EQ(readText(dir_ / "a.csv").substr(0, 24), "t_s,x_m,y_m,z_m,yaw_rad\n");
+  EXPECT_EQ(readFile(dir_ / "a.csv").substr(0, 24), "t_s,x_m,y_m,z_m,yaw_rad\n");
 }
 
 TEST_F(TrajectoryIo, GroundTruthCsvCarriesEveryField) {
@@ -92,7 +88,7 @@ TEST_F(TrajectoryIo, GroundTruthCsvCarriesEveryField) {
   const Trajectory t = generateTrajectory(test::makeTestMission(), scene);
   const fs::path file = dir_ / "gt.csv";
   writeTrajectoryFile(file, t);
-  std::istringstream in(readText(file));
+  std::istringstream in(readFile(file));
   std::string header, line;
   std::getline(in, header);
   EXPECT_EQ(header, "t_s,x_m,y_m,z_m,yaw_rad,surge_mps,sway_mps,yaw_rate_rad_s,distance_m,leg,phase");

@@ -8,19 +8,12 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <utility>
 
-namespace flsim::testing {
+#include "read_file.h"
 
-inline std::string readFile(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+namespace flsim::testing {
 
 class CliTest : public ::testing::Test {
  protected:

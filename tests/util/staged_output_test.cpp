@@ -10,12 +10,15 @@
 #include <sstream>
 #include <string>
 
+#include "../support/read_file.h"
 #include "flsim/util/error.h"
 
 namespace fs = std::filesystem;
 
 namespace flsim {
 namespace {
+
+using flsim::testing::readFile;
 
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> names;
@@ -33,13 +36,6 @@ void writeText(const fs::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
   f << text;
   ASSERT_TRUE(f.good()) << p;
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 class StagedOutputTest : public ::testing::Test {
@@ -64,8 +60,8 @@ TEST_F(StagedOutputTest, FilesAppearOnlyAfterCommit) {
     EXPECT_FALSE(fs::exists(out / "a.txt"));
     EXPECT_FALSE(fs::exists(out));
     staged.commit();
-    EXPECT_EQ(readText(out / "a.txt"), "alpha");
-    EXPECT_EQ(readText(out / "sub" / "b.txt"), "beta");
+    EXPECT_EQ(readFile(out / "a.txt"), "alpha");
+    EXPECT_EQ(readFile(out / "sub" / "b.txt"), "beta");
   }
   // Nothing but the destination was added to the parent, and the destination holds only the files.
   EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt", "out"}));
@@ -118,7 +114,7 @@ TEST_F(StagedOutputTest, CommitCreatesMissingParents) {
     writeText(staged.path("a.txt"), "alpha");
     staged.commit();
   }
-  EXPECT_EQ(readText(base_ / "x" / "y" / "out" / "a.txt"), "alpha");
+  EXPECT_EQ(readFile(base_ / "x" / "y" / "out" / "a.txt"), "alpha");
   EXPECT_EQ(listing(base_ / "x" / "y"), (std::set<std::string>{"out"}));
 }
 
@@ -134,14 +130,14 @@ TEST_F(StagedOutputTest, CommitIntoExistingDirReplacesSameNameKeepsOthers) {
     writeText(staged.path("b.txt"), "new b");
     writeText(staged.path("sub/c.txt"), "new c");
     // Before commit the old files are untouched.
-    EXPECT_EQ(readText(out / "a.txt"), "old a");
+    EXPECT_EQ(readFile(out / "a.txt"), "old a");
     EXPECT_FALSE(fs::exists(out / "b.txt"));
     staged.commit();
   }
-  EXPECT_EQ(readText(out / "a.txt"), "new a");
-  EXPECT_EQ(readText(out / "b.txt"), "new b");
-  EXPECT_EQ(readText(out / "keep.txt"), "kept");
-  EXPECT_EQ(readText(out / "sub" / "c.txt"), "new c");
+  EXPECT_EQ(readFile(out / "a.txt"), "new a");
+  EXPECT_EQ(readFile(out / "b.txt"), "new b");
+  EXPECT_EQ(readFile(out / "keep.txt"), "kept");
+  EXPECT_EQ(readFile(out / "sub" / "c.txt"), "new c");
   EXPECT_EQ(recursiveListing(out), (std::set<std::string>{"a.txt", "b.txt", "keep.txt", "sub", "sub/c.txt"}));
   EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt", "out"}));
 }
@@ -157,7 +153,7 @@ TEST_F(StagedOutputTest, NoCommitIntoExistingDirLeavesItUnchanged) {
     writeText(staged.path("b.txt"), "new b");
   }
   EXPECT_EQ(recursiveListing(out), before);
-  EXPECT_EQ(readText(out / "a.txt"), "old a");
+  EXPECT_EQ(readFile(out / "a.txt"), "old a");
 }
 
 TEST_F(StagedOutputTest, PathUnderRegularFileThrowsNamingPath) {
@@ -171,7 +167,7 @@ TEST_F(StagedOutputTest, PathUnderRegularFileThrowsNamingPath) {
       EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
     }
     EXPECT_EQ(listing(base_), before) << bad;
-    EXPECT_EQ(readText(base_ / "file.txt"), "not a directory");
+    EXPECT_EQ(readFile(base_ / "file.txt"), "not a directory");
   }
 }
 
@@ -179,11 +175,11 @@ TEST_F(StagedOutputTest, WriteFileAtomicLeavesNoTempFile) {
   const fs::path p = base_ / "data.bin";
   std::string bytes("\x00\x01\x02\xff binary", 11);
   writeFileAtomic(p, bytes);
-  EXPECT_EQ(readText(p), bytes);
+  EXPECT_EQ(readFile(p), bytes);
   EXPECT_EQ(listing(base_), (std::set<std::string>{"data.bin", "marker.txt"}));
   // Replacing an existing file works the same way.
   writeFileAtomic(p, "second");
-  EXPECT_EQ(readText(p), "second");
+  EXPECT_EQ(readFile(p), "second");
   EXPECT_EQ(listing(base_), (std::set<std::string>{"data.bin", "marker.txt"}));
 }
 
