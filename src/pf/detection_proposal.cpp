@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace flsim {
 
@@ -48,22 +49,19 @@ bool poseFromDetection(const PfModel& model, int asset, const Vector2& center_px
 size_t injectFromDetections(const PfModel& model, const std::vector<ObbMeasurement>& detections, double z_m,
                             double fraction, ParticleSet& p, PfRng& rng) {
   // Only detections the map can explain; a class without assets proposes nothing.
-  size_t k = 0;
-  for (const ObbMeasurement& d : detections) k += !model.assetsOfClass(d.class_id).empty();
-  if (k == 0 || fraction <= 0.0) return 0;
-  // The u-th detection the map can explain.
-  auto usable = [&](size_t u) -> const ObbMeasurement& {
-    for (const ObbMeasurement& d : detections)
-      if (!model.assetsOfClass(d.class_id).empty() && u-- == 0) return d;
-    return detections.back();  // unreachable: u < k
-  };
+  if (fraction <= 0.0) return 0;
+  std::vector<const ObbMeasurement*> usable;
+  for (const ObbMeasurement& d : detections)
+    if (!model.assetsOfClass(d.class_id).empty()) usable.push_back(&d);
+  const size_t k = usable.size();
+  if (k == 0) return 0;
   const SensorResetParams& sr = model.params().sensor_reset;
   const uint32_t key = rng.batchKey();
   size_t replaced = 0;
   for (size_t i = 0; i < p.size(); ++i) {
     const uint32_t m = uint32_t(i);
     if (uniformFromBits(batchBits(key, m, 0)) >= fraction) continue;
-    const ObbMeasurement& d = usable(std::min(k - 1, size_t(uniformFromBits(batchBits(key, m, 1)) * float(k))));
+    const ObbMeasurement& d = *usable[std::min(k - 1, size_t(uniformFromBits(batchBits(key, m, 1)) * float(k)))];
     const std::vector<int>& assets = model.assetsOfClass(d.class_id);
     const size_t a = std::min(assets.size() - 1, size_t(uniformFromBits(batchBits(key, m, 2)) * float(assets.size())));
     float n0, n1, n2, n3;

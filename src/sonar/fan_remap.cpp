@@ -109,7 +109,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
     runs_.insert(runs_.end(), runs[size_t(s)].begin(), runs[size_t(s)].end());
   }
 
-  slots_.assign(n * kSlots, 0);
+  std::vector<int16_t> slots(n * kSlots, 0);  // [pixel][kSlots]
   std::vector<std::vector<int32_t>> overflow{size_t(sectors)};
   for (size_t p = 0; p < n; ++p) {
     if (cell_[p] < 0) continue;
@@ -119,7 +119,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       if (j < count) cell = splat_cells_[size_t(begin + j)];
       const int32_t offset = cell - cell_[p];
       if (offset < INT16_MIN || offset > INT16_MAX) throw Error("fan remap: a pixel spans too many beams");
-      slots_[p * kSlots + size_t(j)] = int16_t(offset);
+      slots[p * kSlots + size_t(j)] = int16_t(offset);
     }
     if (count > kSlots) overflow[size_t(pixel_sector[p])].push_back(int32_t(p));
   }
@@ -129,7 +129,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
     for (int32_t p = run.begin; p < run.end; ++p) {
       gather_cell_.push_back(cell_[size_t(p)]);
       gather_packed_.push_back(packed_[size_t(p)]);
-      for (int j = 0; j < kSlots; ++j) gather_slots_.push_back(slots_[size_t(p) * kSlots + size_t(j)]);
+      for (int j = 0; j < kSlots; ++j) gather_slots_.push_back(slots[size_t(p) * kSlots + size_t(j)]);
     }
   }
   overflow_begin_.assign(size_t(sectors) + 1, 0);

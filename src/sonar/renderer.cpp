@@ -119,9 +119,6 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   const int sectors = (B + kSectorBeams - 1) / kSectorBeams;
   sector_begin_.resize(size_t(sectors) + 1);
   for (int s = 0; s <= sectors; ++s) sector_begin_[size_t(s)] = int(long(s) * B / sectors);
-  sector_of_beam_.resize(size_t(B));
-  for (int s = 0; s < sectors; ++s)
-    for (int b = sector_begin_[size_t(s)]; b < sector_begin_[size_t(s) + 1]; ++b) sector_of_beam_[size_t(b)] = s;
   remap_ = FanRemap(projection_, bearings_, bins_, res, sector_begin_);
 }
 
@@ -390,18 +387,15 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
     window_row.assign(size_t(n), 0.0f);
     window = window_row.data();
     const int lo = std::max(0, b0 - S), hi = std::min(B - 1, b0 + S);
-    for (int bb = lo; bb <= hi;) {
-      const int sector = sector_of_beam_[size_t(bb)];
-      const int end = sector_begin_[size_t(sector) + 1];
-      const float* __restrict src;
-      if (bb == sector_begin_[size_t(sector)] && end - 1 <= hi) {
-        src = &f.sector_sums[size_t(sector) * n];
-        bb = end;
-      } else {
-        src = &f.echo[size_t(bb) * n];
-        ++bb;
-      }
+    const auto addRow = [&](const float* __restrict src) {
       for (int k = 0; k < n; ++k) window[k] += src[k];
+    };
+    for (size_t t = 0; t + 1 < sector_begin_.size(); ++t) {
+      const int first = sector_begin_[t], last = sector_begin_[t + 1] - 1;
+      if (first >= lo && last <= hi)
+        addRow(&f.sector_sums[t * size_t(n)]);
+      else
+        for (int bb = std::max(first, lo); bb <= std::min(last, hi); ++bb) addRow(&f.echo[size_t(bb) * n]);
     }
   }
   struct Tap {

@@ -70,13 +70,12 @@ class FanRemap {
   // cell_, in cell order, padded by repeating the last (a repeat cannot change a strict max);
   // a pixel no cell centre falls in holds its nearest cell, which is then the answer either
   // way. A pixel with more than kSlots cells is finished from the lists (overflow_).
+  // They are stored with cell_ and packed_ of the in-fan pixels in the order gather() visits
+  // them (sector by sector, run by run), so it reads its tables front to back.
   static constexpr int kSlots = 4;
-  std::vector<int16_t> slots_;  // [pixel][kSlots]
-  // cell_, packed_ and slots_ of the in-fan pixels in the order gather() visits them (sector by
-  // sector, run by run), so it reads its tables front to back.
   std::vector<int32_t> gather_cell_;
   std::vector<uint32_t> gather_packed_;
-  std::vector<int16_t> gather_slots_;
+  std::vector<int16_t> gather_slots_;    // [visit][kSlots]
   std::vector<int32_t> overflow_;        // pixels with more than kSlots cells, by sector
   std::vector<int32_t> overflow_begin_;  // per sector, its first entry in overflow_
 };

@@ -87,7 +87,6 @@ class SonarRenderer {
   float sidelobe_floor_{0.0f};
   std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
   std::vector<int> sector_begin_;      // first beam of each sector (and the beam count)
-  std::vector<int> sector_of_beam_;
   FanRemap remap_;
 };
 
