@@ -18,7 +18,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   wk_.assign(n, 0.0f);
   db_.assign(n, 0);
   dk_.assign(n, 0);
-  packed_.assign(n, 0);
+  std::vector<uint32_t> packed(n, 0);
   const int beams = int(bearings.size());
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) {
@@ -48,9 +48,8 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       const int bn = std::min(beams - 1, b0 + (fb >= 0.5 ? 1 : 0));
       const int kn = std::min(bins - 1, std::max(0, int(std::floor(s.range / bin_m))));
       nearest_[p] = bn * bins + kn;
-      packed_[p] = uint32_t(std::lround(fb * 255.0)) | uint32_t(std::lround(fk * 255.0)) << 8 |
-                   uint32_t(db_[p] != 0) << 16 | uint32_t(dk_[p] != 0) << 17 | uint32_t(bn != b0) << 18 |
-                   uint32_t(kn != k0) << 19;
+      packed[p] = uint32_t(std::lround(fb * 256.0)) | uint32_t(std::lround(fk * 256.0)) << kWeightBits |
+                  (db_[p] != 0 ? kNextBeam : 0U);
     }
 
   // Splat lists, grouped by pixel (counting sort keeps the cell order within a pixel).
@@ -109,89 +108,114 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
     runs_.insert(runs_.end(), runs[size_t(s)].begin(), runs[size_t(s)].end());
   }
 
-  std::vector<int16_t> slots(n * kSlots, 0);  // [pixel][kSlots]
-  std::vector<std::vector<int32_t>> overflow{size_t(sectors)};
-  for (size_t p = 0; p < n; ++p) {
-    if (cell_[p] < 0) continue;
-    const int32_t begin = splat_begin_[p], count = splat_begin_[p + 1] - begin;
-    int32_t cell = nearest_[p];
-    for (int j = 0; j < kSlots; ++j) {
-      if (j < count) cell = splat_cells_[size_t(begin + j)];
-      const int32_t offset = cell - cell_[p];
-      if (offset < INT16_MIN || offset > INT16_MAX) throw Error("fan remap: a pixel spans too many beams");
-      slots[p * kSlots + size_t(j)] = int16_t(offset);
-    }
-    if (count > kSlots) overflow[size_t(pixel_sector[p])].push_back(int32_t(p));
-  }
   for (Run& run : runs_) {
     if (run.table < 0) continue;
     run.table = int32_t(gather_cell_.size());
     for (int32_t p = run.begin; p < run.end; ++p) {
       gather_cell_.push_back(cell_[size_t(p)]);
-      gather_packed_.push_back(packed_[size_t(p)]);
-      for (int j = 0; j < kSlots; ++j) gather_slots_.push_back(slots[size_t(p) * kSlots + size_t(j)]);
+      gather_packed_.push_back(packed[size_t(p)]);
     }
   }
+
+  // Ground-truth records, sector by sector in visiting order.
+  for (auto& begin : contest_begin_) begin.assign(size_t(sectors) + 1, 0);
   overflow_begin_.assign(size_t(sectors) + 1, 0);
   for (int s = 0; s < sectors; ++s) {
-    overflow_begin_[size_t(s) + 1] = overflow_begin_[size_t(s)] + int32_t(overflow[size_t(s)].size());
-    overflow_.insert(overflow_.end(), overflow[size_t(s)].begin(), overflow[size_t(s)].end());
+    for (int32_t i = run_begin_[size_t(s)]; i < run_begin_[size_t(s) + 1]; ++i) {
+      const Run& run = runs_[size_t(i)];
+      if (run.table < 0) continue;
+      for (int32_t p = run.begin; p < run.end; ++p) {
+        const int32_t* first = splat_cells_.data() + splat_begin_[size_t(p)];
+        int count = splat_begin_[size_t(p) + 1] - splat_begin_[size_t(p)];
+        if (count > kMaxContest) {
+          overflow_.push_back(p);
+          continue;
+        }
+        if (count == 1 && *first == nearest_[size_t(p)]) count = 0;
+        std::vector<int32_t>& records = contests_[size_t(count)];
+        records.push_back(p);
+        records.push_back(nearest_[size_t(p)]);
+        records.insert(records.end(), first, first + count);
+      }
+    }
+    for (int k = 0; k <= kMaxContest; ++k)
+      contest_begin_[size_t(k)][size_t(s) + 1] = int32_t(contests_[size_t(k)].size() / size_t(2 + k));
+    overflow_begin_[size_t(s) + 1] = int32_t(overflow_.size());
   }
 }
 
-void FanRemap::gather(const uint8_t* __restrict pu8, const float* __restrict strength, const uint16_t* __restrict pid,
-                      const float* __restrict prange, uint8_t* __restrict fu8, uint16_t* __restrict fid,
-                      float* __restrict frange, int sector) const {
+void FanRemap::gather(SonarFrame& f, int sector) const {
+  if (f.width != width_ || f.height != height_ || f.bins != bins_)
+    throw Error("fan remap: the frame was sized for another sonar config");
   const int32_t bins = bins_;
+  const uint8_t* __restrict pu8 = f.polar_u8.data();
+  uint8_t* __restrict fu8 = f.fan.data();
   for (int32_t i = run_begin_[size_t(sector)]; i < run_begin_[size_t(sector) + 1]; ++i) {
     const Run& run = runs_[size_t(i)];
     if (run.table < 0) {
       std::fill(fu8 + run.begin, fu8 + run.end, uint8_t(0));
-      std::fill(fid + run.begin, fid + run.end, uint16_t(0));
-      std::fill(frange + run.begin, frange + run.end, 0.0f);
+      std::fill(f.fan_instance.begin() + run.begin, f.fan_instance.begin() + run.end, uint16_t(0));
+      std::fill(f.fan_range.begin() + run.begin, f.fan_range.begin() + run.end, 0.0f);
       continue;
     }
+    // Fixed-point bilinear, weights in 1/256 (a missing neighbour has weight 0), rounded.
     const int32_t* __restrict cells = gather_cell_.data() + run.table;
     const uint32_t* __restrict packed = gather_packed_.data() + run.table;
-    const int16_t* __restrict slots = gather_slots_.data() + size_t(run.table) * kSlots;
     for (int32_t p = run.begin, t = 0; p < run.end; ++p, ++t) {
       const int32_t c = cells[t];
       const uint32_t q = packed[t];
-      const int32_t wb = int32_t(q & 0xffU), wk = int32_t((q >> 8) & 0xffU);
-      const int32_t db = (q & (1U << 16)) ? bins : 0, dk = (q & (1U << 17)) ? 1 : 0;
-      // Fixed-point bilinear: weights in 1/255, rounded.
-      const int32_t top = int32_t(pu8[c]) * (255 - wk) + int32_t(pu8[c + dk]) * wk;
-      const int32_t bot = int32_t(pu8[c + db]) * (255 - wk) + int32_t(pu8[c + db + dk]) * wk;
-      fu8[p] = uint8_t((top * (255 - wb) + bot * wb + 32512) / 65025);
-      // Ground truth: the strongest echoing cell centred in the pixel, else the nearest cell.
-      // Selects, not branches: which cell wins is unpredictable.
-      int32_t best = c + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
-      float best_strength = -1.0f;
-      for (int j = 0; j < kSlots; ++j) {
-        const int32_t cell = c + slots[t * kSlots + j];
-        const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
-        const bool take = s > best_strength;
-        best_strength = take ? s : best_strength;
-        best = take ? cell : best;
-      }
-      fid[p] = pid[best];
-      frange[p] = prange[best];
+      const int32_t wb = int32_t(q & kWeightMask), wk = int32_t((q >> kWeightBits) & kWeightMask);
+      const int32_t d = (q & kNextBeam) ? c + bins : c;
+      const int32_t top = (int32_t(pu8[c]) << 8) + (int32_t(pu8[c + 1]) - int32_t(pu8[c])) * wk;
+      const int32_t bot = (int32_t(pu8[d]) << 8) + (int32_t(pu8[d + 1]) - int32_t(pu8[d])) * wk;
+      fu8[p] = uint8_t(((top << 8) + (bot - top) * wb + 32768) >> 16);
     }
   }
-  // Pixels with more cells than slots (near the apex, where a pixel spans many beams).
-  const int32_t* __restrict sb = splat_begin_.data();
-  const int32_t* __restrict sc = splat_cells_.data();
+  settle<0>(f, sector);
+  settle<1>(f, sector);
+  settle<2>(f, sector);
+  settle<3>(f, sector);
+  settle<4>(f, sector);
+  // Pixels with more cells than that (near the apex, where a pixel spans many beams).
+  const float* __restrict strength = f.polar.data();
+  const uint16_t* __restrict pid = f.polar_instance.data();
   for (int32_t i = overflow_begin_[size_t(sector)]; i < overflow_begin_[size_t(sector) + 1]; ++i) {
     const size_t p = size_t(overflow_[size_t(i)]);
-    const uint32_t q = packed_[p];
-    int32_t best = cell_[p] + ((q & (1U << 18)) ? bins : 0) + ((q & (1U << 19)) ? 1 : 0);
+    int32_t best = nearest_[p];
     float best_strength = -1.0f;
-    for (int32_t j = sb[p]; j < sb[p + 1]; ++j) {
-      const int32_t cell = sc[j];
+    for (int32_t j = splat_begin_[p]; j < splat_begin_[p + 1]; ++j) {
+      const int32_t cell = splat_cells_[size_t(j)];
       if (pid[cell] != 0 && strength[cell] > best_strength) best = cell, best_strength = strength[cell];
     }
-    fid[p] = pid[best];
-    frange[p] = prange[best];
+    f.fan_instance[p] = pid[best];
+    f.fan_range[p] = f.polar_range[size_t(best)];
+  }
+}
+
+template <int K>
+void FanRemap::settle(SonarFrame& f, int sector) const {
+  const float* __restrict strength = f.polar.data();
+  const uint16_t* __restrict pid = f.polar_instance.data();
+  const float* __restrict prange = f.polar_range.data();
+  uint16_t* __restrict fid = f.fan_instance.data();
+  float* __restrict frange = f.fan_range.data();
+  constexpr int kStride = 2 + K;
+  const std::vector<int32_t>& records = contests_[K];
+  const int32_t* __restrict r = records.data() + size_t(contest_begin_[K][size_t(sector)]) * kStride;
+  const int32_t* const end = records.data() + size_t(contest_begin_[K][size_t(sector) + 1]) * kStride;
+  for (; r != end; r += kStride) {
+    // Selects, not branches: which cell wins is unpredictable.
+    int32_t best = r[1];
+    float best_strength = -1.0f;
+    for (int j = 0; j < K; ++j) {
+      const int32_t cell = r[2 + j];
+      const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
+      const bool take = s > best_strength;
+      best_strength = take ? s : best_strength;
+      best = take ? cell : best;
+    }
+    fid[r[0]] = pid[best];
+    frange[r[0]] = prange[best];
   }
 }
 

@@ -514,8 +514,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       sectors,
       [&](const tbb::blocked_range<int>& r) {
         for (int s = r.begin(); s != r.end(); ++s)
-          remap_.gather(f.polar_u8.data(), f.polar.data(), f.polar_instance.data(), f.polar_range.data(), f.fan.data(),
-                        f.fan_instance.data(), f.fan_range.data(), s);
+          remap_.gather(f, s);
       },
       affinity);
 }
@@ -530,7 +529,10 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   beams = n_beams, bins = n_bins, width = w, height = h;
   const size_t np = size_t(beams) * bins, nf = size_t(w) * h;
   polar.assign(np, 0.0f);
-  polar_u8.assign(np, 0);
+  // The fan gather reads each cell's bin neighbour (with weight 0 at the last bin): spare
+  // capacity, zeroed once, keeps that read at the last cell inside the allocation.
+  polar_u8.assign(np + 1, 0);
+  polar_u8.resize(np);
   polar_instance.assign(np, 0);
   polar_range.assign(np, 0.0f);
   echo.assign(np, 0.0f);

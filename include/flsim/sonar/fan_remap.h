@@ -1,10 +1,12 @@
 #pragma once
 // The polar -> fan remap, precomputed once per sonar config: each fan pixel stores the polar
 // cell it samples and its bilinear weights, so forming the fan image is one gather per pixel.
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "flsim/sonar/projection.h"
+#include "flsim/sonar/sonar_frame.h"
 
 namespace flsim {
 
@@ -27,15 +29,17 @@ class FanRemap {
 
   int sectors() const { return int(run_begin_.size()) - 1; }
 
-  /// Forms the three fan images over one sector's pixels: bilinear display values, and the
-  /// ground truth. A fan pixel is often wider than a beam (at 5 m, one of 440 px spans 4 beams
-  /// of 512), so sampling ids at the nearest cell would drop thin objects; instead every polar
-  /// cell is splatted onto the pixel holding its centre and the pixel keeps the id and range of
-  /// its strongest cell (by `polar_strength`); pixels no cell centre falls in (where the polar
-  /// grid is coarser than the fan) take the nearest cell. Pixels outside the fan get 0.
-  /// Sectors are disjoint and together cover the image, so they can run in parallel.
-  void gather(const uint8_t* polar_u8, const float* polar_strength, const uint16_t* polar_id, const float* polar_range,
-              uint8_t* fan_u8, uint16_t* fan_id, float* fan_range, int sector) const;
+  /// Forms the three fan images of `f` (fan, fan_instance, fan_range) over one sector's pixels
+  /// from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
+  /// wider than a beam (at 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the
+  /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel
+  /// holding its centre and the pixel keeps the id and range of its strongest cell (by
+  /// f.polar, among cells with an echo); pixels no cell centre falls in (where the polar grid
+  /// is coarser than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are
+  /// disjoint and together cover the image, so they can run in parallel. `f` must have been
+  /// sized by SonarFrame::resize (its polar_u8 keeps the spare capacity a read of a last cell's
+  /// bin neighbour reaches into).
+  void gather(SonarFrame& f, int sector) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -49,10 +53,11 @@ class FanRemap {
   std::vector<float> wb_, wk_;    // weight of b0 + 1 and of k0 + 1
   std::vector<int32_t> db_;       // offset to beam b0 + 1 (0 at the last beam)
   std::vector<int32_t> dk_;       // offset to bin k0 + 1 (0 at the last bin)
-  // Compact form for the per-frame gather (8 bytes a pixel with cell_): bits 0-7 beam weight,
-  // 8-15 bin weight (1/255), 16 has next beam, 17 has next bin, 18 nearest is next beam,
-  // 19 nearest is next bin.
-  std::vector<uint32_t> packed_;
+  // Compact bilinear weights for the per-frame gather: bits 0-8 beam weight, 9-17 bin weight
+  // (in 1/256, so the blend is shifts, not divisions), 18 has next beam. A weight is 0 where
+  // its neighbour does not exist, so the next bin can always be read (the frame keeps spare
+  // capacity past the last).
+  static constexpr uint32_t kWeightBits = 9, kWeightMask = (1U << kWeightBits) - 1, kNextBeam = 1U << 18;
   // Each sector's pixels as runs along rows (an image row crosses the sectors in azimuth
   // order), each run wholly inside or outside the fan; sector s owns
   // runs_[run_begin_[s] .. run_begin_[s + 1]).
@@ -66,18 +71,25 @@ class FanRemap {
   // splat_cells_[splat_begin_[p] .. splat_begin_[p + 1])), in cell order.
   std::vector<int32_t> splat_begin_;
   std::vector<int32_t> splat_cells_;
-  // The same lists in the fixed-width form the gather reads: per pixel kSlots offsets from
-  // cell_, in cell order, padded by repeating the last (a repeat cannot change a strict max);
-  // a pixel no cell centre falls in holds its nearest cell, which is then the answer either
-  // way. A pixel with more than kSlots cells is finished from the lists (overflow_).
-  // They are stored with cell_ and packed_ of the in-fan pixels in the order gather() visits
-  // them (sector by sector, run by run), so it reads its tables front to back.
-  static constexpr int kSlots = 4;
+  // The display values are blended run by run from gather_cell_ and gather_packed_, which hold
+  // cell_ and the compact weights of the in-fan pixels in the order gather() visits them
+  // (sector by sector, run by run), so it reads them front to back.
   std::vector<int32_t> gather_cell_;
   std::vector<uint32_t> gather_packed_;
-  std::vector<int16_t> gather_slots_;    // [visit][kSlots]
-  std::vector<int32_t> overflow_;        // pixels with more than kSlots cells, by sector
+  // The ground truth of the in-fan pixels, by the number K of cells centred in them: a record
+  // of contests_[K] is {pixel, nearest cell, its K cells in cell order}, and the pixel takes the
+  // strongest of those cells that has an echo, else its nearest cell. K = 0 also holds the
+  // pixels whose one cell is their nearest (the answer either way), so they are mere copies.
+  // Sector s owns records [contest_begin_[K][s], contest_begin_[K][s + 1]) of each K. A pixel
+  // with more than kMaxContest cells is finished from the splat lists (overflow_).
+  static constexpr int kMaxContest = 4;
+  std::array<std::vector<int32_t>, kMaxContest + 1> contests_;
+  std::array<std::vector<int32_t>, kMaxContest + 1> contest_begin_;
+  std::vector<int32_t> overflow_;        // pixels with more than kMaxContest cells, by sector
   std::vector<int32_t> overflow_begin_;  // per sector, its first entry in overflow_
+
+  template <int K>
+  void settle(SonarFrame& f, int sector) const;
 };
 
 template <typename In, typename Out>
