@@ -7,6 +7,7 @@ flsim_test(util_test SOURCES util/yaml_reader_test.cpp util/staged_output_test.c
 flsim_test(scene_test SOURCES scene/mesh_test.cpp scene/scene_loader_test.cpp scene/ray_scene_test.cpp
            DEPS flsim_scene)
 flsim_test(sonar_test SOURCES sonar/projection_test.cpp sonar/sonar_config_test.cpp sonar/renderer_test.cpp
+           sonar/fan_remap_test.cpp
            DEPS flsim_sonar)
 flsim_test(cli_test SOURCES cli/cli_test.cpp DEPS flsim_util nlohmann_json::nlohmann_json)
 add_dependencies(cli_test flsim)

@@ -91,85 +91,49 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       }
       pixel_sector[p] = sector_of_beam[size_t(b)];
     }
-  run_begin_.assign(size_t(sectors) + 1, 0);
-  std::vector<std::vector<Run>> runs{size_t(sectors)};
-  for (int v = 0; v < height_; ++v)
-    for (int u = 0; u < width_;) {
-      const size_t p = size_t(v) * width_ + u;
-      const int s = pixel_sector[p];
-      const bool inside = cell_[p] >= 0;
-      int e = u + 1;
-      while (e < width_ && pixel_sector[p + size_t(e - u)] == s && (cell_[p + size_t(e - u)] >= 0) == inside) ++e;
-      runs[size_t(s)].push_back({int32_t(p), int32_t(p + size_t(e - u)), inside ? 0 : -1});
-      u = e;
-    }
-  for (int s = 0; s < sectors; ++s) {
-    run_begin_[size_t(s) + 1] = run_begin_[size_t(s)] + int32_t(runs[size_t(s)].size());
-    runs_.insert(runs_.end(), runs[size_t(s)].begin(), runs[size_t(s)].end());
-  }
-
-  for (Run& run : runs_) {
-    if (run.table < 0) continue;
-    run.table = int32_t(gather_cell_.size());
-    for (int32_t p = run.begin; p < run.end; ++p) {
-      gather_cell_.push_back(cell_[size_t(p)]);
-      gather_packed_.push_back(packed[size_t(p)]);
-    }
-  }
-
-  // Ground-truth records, sector by sector in visiting order.
+  // Records sector by sector, each sector's pixels in row order.
+  std::vector<std::vector<int32_t>> by_sector{size_t(sectors)};
+  for (size_t p = 0; p < n; ++p) by_sector[size_t(pixel_sector[p])].push_back(int32_t(p));
   for (auto& begin : contest_begin_) begin.assign(size_t(sectors) + 1, 0);
+  outside_begin_.assign(size_t(sectors) + 1, 0);
   overflow_begin_.assign(size_t(sectors) + 1, 0);
   for (int s = 0; s < sectors; ++s) {
-    for (int32_t i = run_begin_[size_t(s)]; i < run_begin_[size_t(s) + 1]; ++i) {
-      const Run& run = runs_[size_t(i)];
-      if (run.table < 0) continue;
-      for (int32_t p = run.begin; p < run.end; ++p) {
-        const int32_t* first = splat_cells_.data() + splat_begin_[size_t(p)];
-        int count = splat_begin_[size_t(p) + 1] - splat_begin_[size_t(p)];
-        if (count > kMaxContest) {
-          overflow_.push_back(p);
-          continue;
-        }
-        if (count == 1 && *first == nearest_[size_t(p)]) count = 0;
-        std::vector<int32_t>& records = contests_[size_t(count)];
-        records.push_back(p);
-        records.push_back(nearest_[size_t(p)]);
-        records.insert(records.end(), first, first + count);
+    for (const int32_t p : by_sector[size_t(s)]) {
+      const size_t q = size_t(p);
+      if (cell_[q] < 0) {  // outside: extend the sector's last span or start one
+        if (!outside_.empty() && size_t(outside_begin_[size_t(s)]) < outside_.size() && outside_.back().end == p &&
+            p % width_ != 0)
+          ++outside_.back().end;
+        else
+          outside_.push_back({p, p + 1});
+        continue;
       }
+      const int32_t* first = splat_cells_.data() + splat_begin_[q];
+      int count = splat_begin_[q + 1] - splat_begin_[q];
+      std::vector<int32_t>& records = count > kMaxContest ? overflow_ : contests_[size_t(count == 1 && *first == nearest_[q] ? 0 : count)];
+      records.push_back(p);
+      records.push_back(cell_[q]);
+      records.push_back(int32_t(packed[q]));
+      if (count > kMaxContest) continue;
+      if (count == 1 && *first == nearest_[q]) count = 0;
+      records.push_back(nearest_[q]);
+      records.insert(records.end(), first, first + count);
     }
+    outside_begin_[size_t(s) + 1] = int32_t(outside_.size());
     for (int k = 0; k <= kMaxContest; ++k)
-      contest_begin_[size_t(k)][size_t(s) + 1] = int32_t(contests_[size_t(k)].size() / size_t(2 + k));
-    overflow_begin_[size_t(s) + 1] = int32_t(overflow_.size());
+      contest_begin_[size_t(k)][size_t(s) + 1] = int32_t(contests_[size_t(k)].size() / size_t(4 + k));
+    overflow_begin_[size_t(s) + 1] = int32_t(overflow_.size() / kOverflowStride);
   }
 }
 
 void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
-  const int32_t bins = bins_;
-  const uint8_t* __restrict pu8 = f.polar_u8.data();
-  uint8_t* __restrict fu8 = f.fan.data();
-  for (int32_t i = run_begin_[size_t(sector)]; i < run_begin_[size_t(sector) + 1]; ++i) {
-    const Run& run = runs_[size_t(i)];
-    if (run.table < 0) {
-      std::fill(fu8 + run.begin, fu8 + run.end, uint8_t(0));
-      std::fill(f.fan_instance.begin() + run.begin, f.fan_instance.begin() + run.end, uint16_t(0));
-      std::fill(f.fan_range.begin() + run.begin, f.fan_range.begin() + run.end, 0.0f);
-      continue;
-    }
-    // Fixed-point bilinear, weights in 1/256 (a missing neighbour has weight 0), rounded.
-    const int32_t* __restrict cells = gather_cell_.data() + run.table;
-    const uint32_t* __restrict packed = gather_packed_.data() + run.table;
-    for (int32_t p = run.begin, t = 0; p < run.end; ++p, ++t) {
-      const int32_t c = cells[t];
-      const uint32_t q = packed[t];
-      const int32_t wb = int32_t(q & kWeightMask), wk = int32_t((q >> kWeightBits) & kWeightMask);
-      const int32_t d = (q & kNextBeam) ? c + bins : c;
-      const int32_t top = (int32_t(pu8[c]) << 8) + (int32_t(pu8[c + 1]) - int32_t(pu8[c])) * wk;
-      const int32_t bot = (int32_t(pu8[d]) << 8) + (int32_t(pu8[d + 1]) - int32_t(pu8[d])) * wk;
-      fu8[p] = uint8_t(((top << 8) + (bot - top) * wb + 32768) >> 16);
-    }
+  for (int32_t i = outside_begin_[size_t(sector)]; i < outside_begin_[size_t(sector) + 1]; ++i) {
+    const Span& span = outside_[size_t(i)];
+    std::fill(f.fan.begin() + span.begin, f.fan.begin() + span.end, uint8_t(0));
+    std::fill(f.fan_instance.begin() + span.begin, f.fan_instance.begin() + span.end, uint16_t(0));
+    std::fill(f.fan_range.begin() + span.begin, f.fan_range.begin() + span.end, 0.0f);
   }
   settle<0>(f, sector);
   settle<1>(f, sector);
@@ -177,10 +141,14 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   settle<3>(f, sector);
   settle<4>(f, sector);
   // Pixels with more cells than that (near the apex, where a pixel spans many beams).
+  const uint8_t* __restrict pu8 = f.polar_u8.data();
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
-  for (int32_t i = overflow_begin_[size_t(sector)]; i < overflow_begin_[size_t(sector) + 1]; ++i) {
-    const size_t p = size_t(overflow_[size_t(i)]);
+  const int32_t* r = overflow_.data() + size_t(overflow_begin_[size_t(sector)]) * kOverflowStride;
+  const int32_t* const end = overflow_.data() + size_t(overflow_begin_[size_t(sector) + 1]) * kOverflowStride;
+  for (; r != end; r += kOverflowStride) {
+    const size_t p = size_t(r[0]);
+    f.fan[p] = blend(pu8, r[1], uint32_t(r[2]));
     int32_t best = nearest_[p];
     float best_strength = -1.0f;
     for (int32_t j = splat_begin_[p]; j < splat_begin_[p + 1]; ++j) {
@@ -194,28 +162,32 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
 
 template <int K>
 void FanRemap::settle(SonarFrame& f, int sector) const {
+  const uint8_t* __restrict pu8 = f.polar_u8.data();
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const float* __restrict prange = f.polar_range.data();
+  uint8_t* __restrict fu8 = f.fan.data();
   uint16_t* __restrict fid = f.fan_instance.data();
   float* __restrict frange = f.fan_range.data();
-  constexpr int kStride = 2 + K;
+  constexpr int kStride = 4 + K;
   const std::vector<int32_t>& records = contests_[K];
   const int32_t* __restrict r = records.data() + size_t(contest_begin_[K][size_t(sector)]) * kStride;
   const int32_t* const end = records.data() + size_t(contest_begin_[K][size_t(sector) + 1]) * kStride;
   for (; r != end; r += kStride) {
+    const int32_t p = r[0];
+    fu8[p] = blend(pu8, r[1], uint32_t(r[2]));
     // Selects, not branches: which cell wins is unpredictable.
-    int32_t best = r[1];
+    int32_t best = r[3];
     float best_strength = -1.0f;
     for (int j = 0; j < K; ++j) {
-      const int32_t cell = r[2 + j];
+      const int32_t cell = r[4 + j];
       const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
       const bool take = s > best_strength;
       best_strength = take ? s : best_strength;
       best = take ? cell : best;
     }
-    fid[r[0]] = pid[best];
-    frange[r[0]] = prange[best];
+    fid[p] = pid[best];
+    frange[p] = prange[best];
   }
 }
 

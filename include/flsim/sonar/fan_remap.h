@@ -27,7 +27,7 @@ class FanRemap {
   template <typename T>
   void nearest(const T* polar, T* fan, int row_begin, int row_end) const;
 
-  int sectors() const { return int(run_begin_.size()) - 1; }
+  int sectors() const { return int(outside_begin_.size()) - 1; }
 
   /// Forms the three fan images of `f` (fan, fan_instance, fan_range) over one sector's pixels
   /// from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
@@ -58,38 +58,41 @@ class FanRemap {
   // its neighbour does not exist, so the next bin can always be read (the frame keeps spare
   // capacity past the last).
   static constexpr uint32_t kWeightBits = 9, kWeightMask = (1U << kWeightBits) - 1, kNextBeam = 1U << 18;
-  // Each sector's pixels as runs along rows (an image row crosses the sectors in azimuth
-  // order), each run wholly inside or outside the fan; sector s owns
-  // runs_[run_begin_[s] .. run_begin_[s + 1]).
-  struct Run {
-    int32_t begin, end;  // pixel indices [begin, end) in one row
-    int32_t table;       // inside the fan: index of pixel `begin` in the gather tables; else -1
+  // Pixels outside the fan, as row spans [begin, end) per sector: sector s owns
+  // outside_[outside_begin_[s] .. outside_begin_[s + 1]).
+  struct Span {
+    int32_t begin, end;
   };
-  std::vector<Run> runs_;
-  std::vector<int32_t> run_begin_;
+  std::vector<Span> outside_;
+  std::vector<int32_t> outside_begin_;
   // Cells whose centre falls in each pixel, as a compressed list (pixel p owns
   // splat_cells_[splat_begin_[p] .. splat_begin_[p + 1])), in cell order.
   std::vector<int32_t> splat_begin_;
   std::vector<int32_t> splat_cells_;
-  // The display values are blended run by run from gather_cell_ and gather_packed_, which hold
-  // cell_ and the compact weights of the in-fan pixels in the order gather() visits them
-  // (sector by sector, run by run), so it reads them front to back.
-  std::vector<int32_t> gather_cell_;
-  std::vector<uint32_t> gather_packed_;
-  // The ground truth of the in-fan pixels, by the number K of cells centred in them: a record
-  // of contests_[K] is {pixel, nearest cell, its K cells in cell order}, and the pixel takes the
-  // strongest of those cells that has an echo, else its nearest cell. K = 0 also holds the
-  // pixels whose one cell is their nearest (the answer either way), so they are mere copies.
-  // Sector s owns records [contest_begin_[K][s], contest_begin_[K][s + 1]) of each K. A pixel
-  // with more than kMaxContest cells is finished from the splat lists (overflow_).
-  static constexpr int kMaxContest = 4;
+  // What gather() reads, one record per in-fan pixel, grouped by the number K of cells centred
+  // in the pixel: a record of contests_[K] is {pixel, cell_, compact weights, nearest cell, its
+  // K cells in cell order}. The display value is blended from the first three; the ground truth
+  // is the strongest of the K cells that has an echo, else the nearest cell. K = 0 also holds
+  // the pixels whose one cell is their nearest (the answer either way), so they are mere copies.
+  // Sector s owns records [contest_begin_[K][s], contest_begin_[K][s + 1]) of each K, in row
+  // order. Pixels with more than kMaxContest cells are records {pixel, cell_, weights} of
+  // overflow_, finished from the splat lists.
+  static constexpr int kMaxContest = 4, kOverflowStride = 3;
   std::array<std::vector<int32_t>, kMaxContest + 1> contests_;
   std::array<std::vector<int32_t>, kMaxContest + 1> contest_begin_;
-  std::vector<int32_t> overflow_;        // pixels with more than kMaxContest cells, by sector
-  std::vector<int32_t> overflow_begin_;  // per sector, its first entry in overflow_
+  std::vector<int32_t> overflow_;
+  std::vector<int32_t> overflow_begin_;
 
   template <int K>
   void settle(SonarFrame& f, int sector) const;
+  // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.
+  uint8_t blend(const uint8_t* __restrict polar_u8, int32_t c, uint32_t q) const {
+    const int32_t wb = int32_t(q & kWeightMask), wk = int32_t((q >> kWeightBits) & kWeightMask);
+    const int32_t d = (q & kNextBeam) ? c + bins_ : c;
+    const int32_t top = (int32_t(polar_u8[c]) << 8) + (int32_t(polar_u8[c + 1]) - int32_t(polar_u8[c])) * wk;
+    const int32_t bot = (int32_t(polar_u8[d]) << 8) + (int32_t(polar_u8[d + 1]) - int32_t(polar_u8[d])) * wk;
+    return uint8_t(((top << 8) + (bot - top) * wb + 32768) >> 16);  // rounded
+  }
 };
 
 template <typename In, typename Out>

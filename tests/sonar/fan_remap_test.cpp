@@ -1,0 +1,123 @@
+// The fan gather against its definition, computed here from the projection model alone: on
+// random polar data, every pixel's display value is the bilinear blend of its four cells, and
+// its ground truth the strongest echoing cell whose centre falls in it, else its nearest cell.
+#include "flsim/sonar/fan_remap.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+namespace flsim {
+namespace {
+
+struct Case {
+  SonarConfig config;
+  std::vector<int> sector_begin;
+};
+
+// Fills the polar arrays with random values: ids 0 (no echo) in about a third of the cells.
+void randomPolar(SonarFrame& f, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> byte(0, 255), id(0, 5);
+  std::uniform_real_distribution<float> strength(0.0f, 1.0f), range(0.0f, 30.0f);
+  for (size_t i = 0; i < f.polar.size(); ++i) {
+    f.polar_u8[i] = uint8_t(byte(rng));
+    f.polar[i] = strength(rng);
+    const int v = id(rng);
+    f.polar_instance[i] = uint16_t(v < 2 ? 0 : v);
+    f.polar_range[i] = range(rng);
+  }
+}
+
+void expectGatherMatchesDefinition(const Case& c) {
+  const SonarConfig& config = c.config;
+  const ProjectionModel model(config);
+  const std::vector<double> bearings = config.bearings();
+  const int beams = config.num_beams, bins = config.numRangeBins(), W = config.image_width_px,
+            H = config.image_height_px;
+  const double bin_m = config.range_resolution_m;
+  const FanRemap remap(model, bearings, bins, bin_m, c.sector_begin);
+  SonarFrame f;
+  f.resize(beams, bins, W, H);
+  randomPolar(f, 7);
+  std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));  // stale values every pixel must overwrite
+  std::fill(f.fan_instance.begin(), f.fan_instance.end(), uint16_t(0xabcd));
+  std::fill(f.fan_range.begin(), f.fan_range.end(), -7.0f);
+  ASSERT_EQ(remap.sectors(), int(c.sector_begin.size()) - 1);
+  for (int s = remap.sectors() - 1; s >= 0; --s) remap.gather(f, s);  // any order
+
+  // Cells by the pixel holding their centre.
+  std::map<int, std::vector<int>> centred;
+  for (int b = 0; b < beams; ++b)
+    for (int k = 0; k < bins; ++k) {
+      const double r = (k + 0.5) * bin_m;
+      if (!inFan(model, r, bearings[size_t(b)])) continue;
+      const Vector2 uv = polarToPixel(model, r, bearings[size_t(b)]);
+      const int u = int(std::floor(uv.x())), v = int(std::floor(uv.y()));
+      if (u >= 0 && v >= 0 && u < W && v < H) centred[v * W + u].push_back(b * bins + k);
+    }
+  long inside = 0, contested = 0;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const int p = v * W + u;
+      const Spherical s = pixelToPolar(model, Vector2(u + 0.5, v + 0.5));
+      if (!inFan(model, s.range, s.azimuth)) {
+        ASSERT_EQ(f.fan[size_t(p)], 0) << u << "," << v;
+        ASSERT_EQ(f.fan_instance[size_t(p)], 0) << u << "," << v;
+        ASSERT_EQ(f.fan_range[size_t(p)], 0.0f) << u << "," << v;
+        continue;
+      }
+      ++inside;
+      // Bracketing beams and bins, and the blend weights.
+      const int hi = int(std::upper_bound(bearings.begin(), bearings.end(), s.azimuth) - bearings.begin());
+      const int b0 = std::clamp(hi - 1, 0, beams - 1), b1 = std::min(b0 + 1, beams - 1);
+      const double fb = hi <= 0 || hi >= beams
+                            ? 0.0
+                            : (s.azimuth - bearings[size_t(b0)]) / (bearings[size_t(b1)] - bearings[size_t(b0)]);
+      const double fk_all = std::clamp(s.range / bin_m - 0.5, 0.0, double(bins - 1));
+      const int k0 = int(fk_all), k1 = std::min(k0 + 1, bins - 1);
+      const double fk = fk_all - k0;
+      const auto at = [&](int b, int k) { return double(f.polar_u8[size_t(b) * bins + size_t(k)]); };
+      const double blend = (1 - fb) * ((1 - fk) * at(b0, k0) + fk * at(b0, k1)) + fb * ((1 - fk) * at(b1, k0) + fk * at(b1, k1));
+      // Weights in 1/256 (each off by at most 1/512 of a 255 step) and the final rounding.
+      ASSERT_NEAR(f.fan[size_t(p)], blend, 1.5) << u << "," << v;
+
+      int best = (fb >= 0.5 ? b1 : b0) * bins + std::clamp(int(std::floor(s.range / bin_m)), 0, bins - 1);
+      float best_strength = -1.0f;
+      const auto it = centred.find(p);
+      if (it != centred.end()) {
+        contested += it->second.size() > 1;
+        for (const int cell : it->second)
+          if (f.polar_instance[size_t(cell)] != 0 && f.polar[size_t(cell)] > best_strength)
+            best = cell, best_strength = f.polar[size_t(cell)];
+      }
+      ASSERT_EQ(f.fan_instance[size_t(p)], f.polar_instance[size_t(best)]) << u << "," << v;
+      ASSERT_EQ(f.fan_range[size_t(p)], f.polar_range[size_t(best)]) << u << "," << v;
+    }
+  EXPECT_EQ(size_t(inside), remap.coveredPixels());
+  EXPECT_GT(contested, inside / 10);  // the case exercises pixels with several cells
+}
+
+TEST(FanRemap, GatherMatchesItsDefinitionOnTheDefaultSonar) {
+  Case c;
+  for (int s = 0; s <= 32; ++s) c.sector_begin.push_back(s * 16);
+  expectGatherMatchesDefinition(c);
+}
+
+TEST(FanRemap, GatherMatchesItsDefinitionWithUnevenBeamsAndSectors) {
+  Case c;
+  c.config.num_beams = 97;
+  c.config.bearing_spacing = BearingSpacing::kSine;
+  c.config.max_range_m = 13.0;
+  c.config.range_resolution_m = 0.05;  // 260 bins
+  c.config.image_width_px = 301;       // odd, and finer than the beams at long range
+  c.config.image_height_px = 177;
+  c.sector_begin = {0, 1, 30, 31, 64, 97};
+  expectGatherMatchesDefinition(c);
+}
+
+}  // namespace
+}  // namespace flsim
