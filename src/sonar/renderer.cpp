@@ -19,13 +19,24 @@ constexpr int kSectorBeams = 16;  // beams per unit of work
 
 // 16 floats in one (GCC/Clang) vector: one AVX-512 register, two AVX ones.
 using Vec16 = float __attribute__((vector_size(64)));
-Vec16 load16(const float* p) {
-  Vec16 v;
+using Vec16i = int32_t __attribute__((vector_size(64)));
+using Vec16u = uint32_t __attribute__((vector_size(64)));
+using Vec16s = uint16_t __attribute__((vector_size(32)));
+template <typename V, typename T>
+V load(const T* p) {
+  V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-void store16(float* p, const Vec16& v) {
+template <typename V, typename T>
+void store(T* p, const V& v) {
   std::memcpy(p, &v, sizeof v);
+}
+Vec16 load16(const float* p) {
+  return load<Vec16>(p);
+}
+void store16(float* p, const Vec16& v) {
+  store(p, v);
 }
 
 // One-way intensity pattern of a uniform line aperture whose -3 dB full width is `width`.
@@ -185,21 +196,24 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
 void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, uint64_t seed,
                              uint64_t frame_index, SonarFrame& f) const {
   const size_t row = size_t(beam) * bins_;
-  // The strongest deposit per bin and its speckle key are only needed while this beam is
-  // formed: per-thread rows that stay in L1, not frame-sized arrays.
-  thread_local std::vector<float> peak_row;
+  // The beam is formed in per-thread rows that stay in L1, padded so the deposit can work in
+  // whole vectors past the last bin: echo, and the strongest deposit per bin with its instance,
+  // range and speckle key. Echo, instance and range are then copied to the frame.
+  constexpr int kPad = 16;
+  thread_local std::vector<float> echo_row, peak_row, range_row;
+  thread_local std::vector<uint16_t> inst_row;
   thread_local std::vector<uint32_t> key_row;
-  peak_row.resize(size_t(bins_));
-  key_row.resize(size_t(bins_));
-  float* __restrict echo = &f.echo[row];
+  const size_t padded = size_t(bins_) + kPad;
+  echo_row.assign(padded, 0.0f);
+  peak_row.assign(padded, 0.0f);
+  range_row.assign(padded, 0.0f);
+  inst_row.assign(padded, uint16_t(0));
+  key_row.resize(padded);  // bins without a deposit keep stale keys: their echo is 0
+  float* __restrict echo = echo_row.data();
   float* __restrict peak = peak_row.data();
-  uint16_t* __restrict inst = &f.polar_instance[row];
-  float* __restrict range = &f.polar_range[row];
-  uint32_t* __restrict keys = key_row.data();  // bins without a deposit keep stale keys: their echo is 0
-  std::fill(echo, echo + bins_, 0.0f);
-  std::fill(peak, peak + bins_, 0.0f);
-  std::fill(inst, inst + bins_, uint16_t(0));
-  std::fill(range, range + bins_, 0.0f);
+  uint16_t* __restrict inst = inst_row.data();
+  float* __restrict range = range_row.data();
+  uint32_t* __restrict keys = key_row.data();
 
   const SonarImaging& im = config_.imaging;
   const float inv_res = float(1.0 / config_.range_resolution_m);
@@ -340,21 +354,33 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const int k_begin = int(blo);
     k_lo = std::min(k_lo, k_begin);
     k_hi = std::max(k_hi, k_end);
-    // Selects rather than a branch on the (unpredictable) peak test: the loop vectorises.
-    const uint16_t instance = h.instance;
-    const float t = h.t;
-    const uint32_t key = h.key;
-    for (int b = k_begin; b < k_end; ++b) {
-      const float overlap = std::min(bhi, float(b + 1)) - std::max(blo, float(b));
-      const float c = density * overlap;
-      echo[b] += c;
-      const bool take = c > peak[b];
-      peak[b] = take ? c : peak[b];
-      inst[b] = take ? instance : inst[b];
-      range[b] = take ? t : range[b];
-      keys[b] = take ? key : keys[b];
+    // Whole vectors of 16 bins from k_begin (most footprints are a few bins: a scalar loop's
+    // vector body would rarely run). A bin past the footprint overlaps it by <= 0, clamped to
+    // 0: a zero deposit, which changes nothing. Selects, not branches, on the peak test.
+    const Vec16s instance = Vec16s{} + h.instance;
+    const Vec16 t = Vec16{} + h.t;
+    const Vec16u key = Vec16u{} + h.key;
+    const Vec16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    for (int b = k_begin; b < k_end; b += 16) {
+      const Vec16 lo_edge = float(b) + lane, hi_edge = lo_edge + 1.0f;
+      const Vec16 from = lo_edge > blo ? lo_edge : Vec16{} + blo;
+      const Vec16 to = hi_edge < bhi ? hi_edge : Vec16{} + bhi;
+      const Vec16 overlap = to > from ? to - from : Vec16{};
+      const Vec16 c = density * overlap;
+      store(echo + b, load<Vec16>(echo + b) + c);
+      const Vec16 old_peak = load<Vec16>(peak + b);
+      const Vec16i take = c > old_peak;
+      store(peak + b, take ? c : old_peak);
+      store(range + b, take ? t : load<Vec16>(range + b));
+      store(keys + b, take ? key : load<Vec16u>(keys + b));
+      const Vec16s take16 = __builtin_convertvector(take, Vec16s);
+      store(inst + b, take16 ? instance : load<Vec16s>(inst + b));
     }
   }
+  std::copy_n(echo, bins_, &f.echo[row]);
+  std::copy_n(inst, bins_, &f.polar_instance[row]);
+  std::copy_n(range, bins_, &f.polar_range[row]);
+  echo = &f.echo[row];
 
   // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
   // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
