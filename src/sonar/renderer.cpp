@@ -424,76 +424,93 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
         for (int bb = std::max(first, lo); bb <= std::min(last, hi); ++bb) addRow(&f.echo[size_t(bb) * n]);
     }
   }
+  // Beam by beam within blocks of 32 bins (not the other way round), so the block's echo of
+  // the sector's beams and their kernel neighbours stays in L1 while it is read 2K + 1 times,
+  // and the window's block stays in registers as it slides from beam to beam.
+  struct Beam {
+    int tap_begin, tap_end;  // its main-lobe taps in `taps`
+    const float* add;        // the row entering the window at this beam (or null)
+    const float* sub;        // the row leaving it (or null)
+    uint32_t noise_stream;
+  };
   struct Tap {
     float w;
     const float* row;
   };
   thread_local std::vector<Tap> taps;
+  thread_local std::vector<Beam> beams;
+  taps.clear();
+  beams.clear();
   for (int b = b0; b < b1; ++b) {
-    float* __restrict acc = &f.polar[size_t(b) * n];
-    // Main lobe (a weighted sum of the neighbouring beams) plus the side-lobe floor (after the
-    // window slides from b - 1 to b), 16 bins to a vector and 32 at a time, so the sums stay in
-    // registers across the taps.
-    taps.clear();
+    Beam beam{int(taps.size()), 0, nullptr, nullptr, 0};
     for (int d = -K; d <= K; ++d)
       if (b + d >= 0 && b + d < B) taps.push_back({kernel_[size_t(d + K)], &f.echo[size_t(b + d) * n]});
+    beam.tap_end = int(taps.size());
     const bool slide = floor_on && b > b0;
-    const float* __restrict add = slide && b + S < B ? &f.echo[size_t(b + S) * n] : nullptr;
-    const float* __restrict sub = slide && b - S - 1 >= 0 ? &f.echo[size_t(b - S - 1) * n] : nullptr;
-    const float floor_w = sidelobe_floor_;
-    int i = 0;
-    for (; i + 32 <= n; i += 32) {
-      Vec16 s0 = {}, s1 = {};
-      for (const Tap& tap : taps) {
-        s0 += tap.w * load16(tap.row + i);
-        s1 += tap.w * load16(tap.row + i + 16);
+    if (slide && b + S < B) beam.add = &f.echo[size_t(b + S) * n];
+    if (slide && b - S - 1 >= 0) beam.sub = &f.echo[size_t(b - S - 1) * n];
+    beam.noise_stream = uint32_t(hashKeys(seed ^ 0x6e6f697365ULL, frame_index, uint64_t(b)));
+    beams.push_back(beam);
+  }
+  const float floor_w = sidelobe_floor_;
+  constexpr int kBlock = 128;
+  for (int i0 = 0; i0 < n; i0 += kBlock) {
+    const int m = std::min(kBlock, n - i0);
+    for (int b = b0; b < b1; ++b) {
+      const Beam& beam = beams[size_t(b - b0)];
+      float* __restrict acc = &f.polar[size_t(b) * n + size_t(i0)];
+      // Main lobe (a weighted sum of the neighbouring beams) plus the side-lobe floor (after the
+      // window slides from b - 1 to b), 16 bins to a vector and 32 at a time, so the sums stay
+      // in registers across the taps.
+      int i = i0;
+      for (; i + 32 <= i0 + m; i += 32) {
+        Vec16 s0 = {}, s1 = {};
+        for (int j = beam.tap_begin; j < beam.tap_end; ++j) {
+          const Tap& tap = taps[size_t(j)];
+          s0 += tap.w * load16(tap.row + i);
+          s1 += tap.w * load16(tap.row + i + 16);
+        }
+        if (floor_on) {
+          Vec16 w0 = load16(window + i), w1 = load16(window + i + 16);
+          if (beam.add) w0 += load16(beam.add + i), w1 += load16(beam.add + i + 16);
+          if (beam.sub) w0 -= load16(beam.sub + i), w1 -= load16(beam.sub + i + 16);
+          store16(window + i, w0);
+          store16(window + i + 16, w1);
+          s0 += floor_w * w0;
+          s1 += floor_w * w1;
+        }
+        store16(acc + (i - i0), s0);
+        store16(acc + (i - i0) + 16, s1);
       }
-      if (floor_on) {
-        Vec16 w0 = load16(window + i), w1 = load16(window + i + 16);
-        if (add) w0 += load16(add + i), w1 += load16(add + i + 16);
-        if (sub) w0 -= load16(sub + i), w1 -= load16(sub + i + 16);
-        store16(window + i, w0);
-        store16(window + i + 16, w1);
-        s0 += floor_w * w0;
-        s1 += floor_w * w1;
+      for (; i < i0 + m; ++i) {
+        float sum = 0.0f;
+        for (int j = beam.tap_begin; j < beam.tap_end; ++j) sum += taps[size_t(j)].w * taps[size_t(j)].row[i];
+        if (floor_on) {
+          if (beam.add) window[i] += beam.add[i];
+          if (beam.sub) window[i] -= beam.sub[i];
+          sum += floor_w * window[i];
+        }
+        acc[i - i0] = sum;
       }
-      store16(acc + i, s0);
-      store16(acc + i + 16, s1);
-    }
-    for (; i < n; ++i) {
-      float sum = 0.0f;
-      for (const Tap& tap : taps) sum += tap.w * tap.row[i];
-      if (floor_on) {
-        if (add) window[i] += add[i];
-        if (sub) window[i] -= sub[i];
-        sum += floor_w * window[i];
-      }
-      acc[i] = sum;
-    }
-    // Receiver noise (before TVG, as in hardware), TVG, then log compression to 8 bit.
-    if (noise_mean > 0.0f) {
-      const auto stream = uint32_t(hashKeys(seed ^ 0x6e6f697365ULL, frame_index, uint64_t(b)));
-      for (int k = 0; k < n; ++k) acc[k] += noise_mean * exponentialFromBits(streamBits(stream, uint32_t(k)));
-    }
-    // Bins below the minimum range have zero gain in the table, so this loop has no branch and
-    // vectorises; the gamma table lookup is a separate gather, chunk by chunk.
-    uint8_t* __restrict out = &f.polar_u8[size_t(b) * n];
-    constexpr int kChunk = 64;
-    alignas(64) int32_t idx[kChunk];
-    for (int k0 = 0; k0 < n; k0 += kChunk) {
-      const int m = std::min(kChunk, n - k0);
-      float* __restrict a = acc + k0;
-      const float* __restrict g = tvg + k0;
+      // Receiver noise (before TVG, as in hardware), TVG, then log compression to 8 bit. Bins
+      // below the minimum range have zero gain in the table, so these loops have no branch and
+      // vectorise; the gamma table lookup is a separate gather.
+      if (noise_mean > 0.0f)
+        for (int k = 0; k < m; ++k)
+          acc[k] += noise_mean * exponentialFromBits(streamBits(beam.noise_stream, uint32_t(i0 + k)));
+      alignas(64) int32_t idx[kBlock];
+      const float* __restrict g = tvg + i0;
       for (int k = 0; k < m; ++k) {
-        const float I = a[k] * g[k];
-        a[k] = I;
+        const float I = acc[k] * g[k];
+        acc[k] = I;
         const float db = 3.0103f * fastLog2(I > 1e-30f ? I : 1e-30f);
         float x = (db + offset) * inv_dyn;
         x = x < 0.0f ? 0.0f : x;
         x = x > 1.0f ? 1.0f : x;
         idx[k] = int32_t(x * 4095.0f);
       }
-      for (int k = 0; k < m; ++k) out[k0 + k] = lut[idx[k]];
+      uint8_t* __restrict out = &f.polar_u8[size_t(b) * n + size_t(i0)];
+      for (int k = 0; k < m; ++k) out[k] = lut[idx[k]];
     }
   }
 }
