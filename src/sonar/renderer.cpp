@@ -402,6 +402,10 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   const float offset = float(im.gain_db + im.dynamic_range_db);
   const float* __restrict tvg = tvg_.data();
   const uint8_t* __restrict lut = compress_lut_.data();
+  // With gamma 1 the table is linear: lround(255 i / 4095) = floor((255 i + 2047) / 4095), as
+  // 255 i + 2047.5 is never a multiple of 4095, and the float division is exact enough for
+  // the floor (255 i + 2047 < 2^24, and a quotient below an integer stays below it).
+  const bool linear = im.gamma == 1.0;
   const int n = bins_;  // a local: stores through int32_t* must not force reloads of a member
   // The side-lobe floor of beam b sums the echo of beams [b - S, b + S] (clipped): a window sum
   // started at b0 from whole-sector sums where it can, then slid beam by beam (restarted every
@@ -510,7 +514,11 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
         idx[k] = int32_t(x * 4095.0f);
       }
       uint8_t* __restrict out = &f.polar_u8[size_t(b) * n + size_t(i0)];
-      for (int k = 0; k < m; ++k) out[k] = lut[idx[k]];
+      if (linear) {  // the table's own values, lround(255 i / 4095), in arithmetic that vectorises
+        for (int k = 0; k < m; ++k) out[k] = uint8_t(float(255 * idx[k] + 2047) / 4095.0f);
+      } else {
+        for (int k = 0; k < m; ++k) out[k] = lut[idx[k]];
+      }
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -171,6 +172,22 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   SonarFrame other_seed;
   r.render(sonarPose(c), 43, 7, other_seed);
   EXPECT_NE(one.polar, other_seed.polar);
+}
+
+TEST(Renderer, LinearCompressionEqualsItsGammaTable) {
+  // Gamma 1 is computed in arithmetic, any other gamma through the table: a gamma a hair
+  // above 1 gives the same table, so both ways must give the same display values.
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  SonarConfig c;
+  SonarFrame linear, table;
+  SonarRenderer(rays, c, scene.description.water, kDepth).render(sonarPose(c), 3, 1, linear);
+  c.imaging.gamma = std::nextafter(1.0, 2.0);
+  SonarRenderer(rays, c, scene.description.water, kDepth).render(sonarPose(c), 3, 1, table);
+  EXPECT_EQ(linear.polar_u8, table.polar_u8);
+  long levels = 0;  // the frame spans the scale, so the comparison covers it
+  for (int v = 0; v < 256; ++v) levels += std::count(linear.polar_u8.begin(), linear.polar_u8.end(), uint8_t(v)) > 0;
+  EXPECT_GT(levels, 200);
 }
 
 TEST(Renderer, IntensityFallsWithRangeWithoutTvg) {
