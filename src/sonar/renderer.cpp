@@ -557,7 +557,8 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
-        for (int s = r.begin(); s != r.end(); ++s)
+        // Last formed first: its rows are the likeliest still in this core's cache.
+        for (int s = r.end() - 1; s >= r.begin(); --s)
           leakAndCompress(sector_begin_[size_t(s)], sector_begin_[size_t(s) + 1], seed, frame_index, f);
       },
       affinity);
