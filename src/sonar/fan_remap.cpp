@@ -129,6 +129,8 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
 void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
+  if (f.polar_u8.capacity() <= f.polar_u8.size())
+    throw Error("fan remap: the frame was not sized by SonarFrame::resize (no spare capacity)");
   for (int32_t i = outside_begin_[size_t(sector)]; i < outside_begin_[size_t(sector) + 1]; ++i) {
     const Span& span = outside_[size_t(i)];
     std::fill(f.fan.begin() + span.begin, f.fan.begin() + span.end, uint8_t(0));
