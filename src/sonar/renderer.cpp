@@ -577,7 +577,10 @@ void SonarRenderer::formFanIntensity(SonarFrame& f) const {
 }
 
 void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
-  if (beams == n_beams && bins == n_bins && width == w && height == h && !polar.empty()) return;
+  // (A copied frame has lost the spare capacity: it is sized afresh.)
+  if (beams == n_beams && bins == n_bins && width == w && height == h && !polar.empty() &&
+      polar_u8.capacity() > polar_u8.size())
+    return;
   beams = n_beams, bins = n_bins, width = w, height = h;
   const size_t np = size_t(beams) * bins, nf = size_t(w) * h;
   polar.assign(np, 0.0f);

@@ -172,6 +172,10 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   SonarFrame other_seed;
   r.render(sonarPose(c), 43, 7, other_seed);
   EXPECT_NE(one.polar, other_seed.polar);
+  SonarFrame copy = other_seed;  // a copy has no spare capacity past its arrays: sized afresh
+  r.render(sonarPose(c), 42, 7, copy);
+  EXPECT_EQ(copy.fan, one.fan);
+  EXPECT_EQ(copy.fan_range, one.fan_range);
 }
 
 TEST(Renderer, LinearCompressionEqualsItsGammaTable) {
