@@ -109,15 +109,15 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
         continue;
       }
       const int32_t* first = splat_cells_.data() + splat_begin_[q];
-      int count = splat_begin_[q + 1] - splat_begin_[q];
-      std::vector<int32_t>& records = count > kMaxContest ? overflow_ : contests_[size_t(count == 1 && *first == nearest_[q] ? 0 : count)];
-      records.push_back(p);
-      records.push_back(cell_[q]);
-      records.push_back(int32_t(packed[q]));
-      if (count > kMaxContest) continue;
-      if (count == 1 && *first == nearest_[q]) count = 0;
-      records.push_back(nearest_[q]);
-      records.insert(records.end(), first, first + count);
+      const int count = splat_begin_[q + 1] - splat_begin_[q];
+      if (count > kMaxContest) {
+        overflow_.insert(overflow_.end(), {p, cell_[q], int32_t(packed[q])});
+        continue;
+      }
+      const bool copy = count == 1 && *first == nearest_[q];  // its one cell is the answer either way
+      std::vector<int32_t>& records = contests_[size_t(copy ? 0 : count)];
+      records.insert(records.end(), {p, cell_[q], int32_t(packed[q]), nearest_[q]});
+      if (!copy) records.insert(records.end(), first, first + count);
     }
     outside_begin_[size_t(s) + 1] = int32_t(outside_.size());
     for (int k = 0; k <= kMaxContest; ++k)

@@ -565,8 +565,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
-        for (int s = r.begin(); s != r.end(); ++s)
-          remap_.gather(f, s);
+        for (int s = r.begin(); s != r.end(); ++s) remap_.gather(f, s);
       },
       affinity);
 }

@@ -81,7 +81,8 @@ void expectGatherMatchesDefinition(const Case& c) {
       const int k0 = int(fk_all), k1 = std::min(k0 + 1, bins - 1);
       const double fk = fk_all - k0;
       const auto at = [&](int b, int k) { return double(f.polar_u8[size_t(b) * bins + size_t(k)]); };
-      const double blend = (1 - fb) * ((1 - fk) * at(b0, k0) + fk * at(b0, k1)) + fb * ((1 - fk) * at(b1, k0) + fk * at(b1, k1));
+      const double blend =
+          (1 - fb) * ((1 - fk) * at(b0, k0) + fk * at(b0, k1)) + fb * ((1 - fk) * at(b1, k0) + fk * at(b1, k1));
       // Weights in 1/256 (each off by at most 1/512 of a 255 step) and the final rounding.
       ASSERT_NEAR(f.fan[size_t(p)], blend, 1.5) << u << "," << v;
 
