@@ -32,12 +32,6 @@ template <typename V, typename T>
 void store(T* p, const V& v) {
   std::memcpy(p, &v, sizeof v);
 }
-Vec16 load16(const float* p) {
-  return load<Vec16>(p);
-}
-void store16(float* p, const Vec16& v) {
-  store(p, v);
-}
 
 // One-way intensity pattern of a uniform line aperture whose -3 dB full width is `width`.
 double aperturePattern(double angle, double width) {
@@ -428,9 +422,8 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
         for (int bb = std::max(first, lo); bb <= std::min(last, hi); ++bb) addRow(&f.echo[size_t(bb) * n]);
     }
   }
-  // Beam by beam within blocks of 32 bins (not the other way round), so the block's echo of
-  // the sector's beams and their kernel neighbours stays in L1 while it is read 2K + 1 times,
-  // and the window's block stays in registers as it slides from beam to beam.
+  // Beam by beam within blocks of kBlock bins (not the other way round), so the block's echo of
+  // the sector's beams and their kernel neighbours stays in L1 while it is read 2K + 1 times.
   struct Beam {
     int tap_begin, tap_end;  // its main-lobe taps in `taps`
     const float* add;        // the row entering the window at this beam (or null)
@@ -471,20 +464,20 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
         Vec16 s0 = {}, s1 = {};
         for (int j = beam.tap_begin; j < beam.tap_end; ++j) {
           const Tap& tap = taps[size_t(j)];
-          s0 += tap.w * load16(tap.row + i);
-          s1 += tap.w * load16(tap.row + i + 16);
+          s0 += tap.w * load<Vec16>(tap.row + i);
+          s1 += tap.w * load<Vec16>(tap.row + i + 16);
         }
         if (floor_on) {
-          Vec16 w0 = load16(window + i), w1 = load16(window + i + 16);
-          if (beam.add) w0 += load16(beam.add + i), w1 += load16(beam.add + i + 16);
-          if (beam.sub) w0 -= load16(beam.sub + i), w1 -= load16(beam.sub + i + 16);
-          store16(window + i, w0);
-          store16(window + i + 16, w1);
+          Vec16 w0 = load<Vec16>(window + i), w1 = load<Vec16>(window + i + 16);
+          if (beam.add) w0 += load<Vec16>(beam.add + i), w1 += load<Vec16>(beam.add + i + 16);
+          if (beam.sub) w0 -= load<Vec16>(beam.sub + i), w1 -= load<Vec16>(beam.sub + i + 16);
+          store(window + i, w0);
+          store(window + i + 16, w1);
           s0 += floor_w * w0;
           s1 += floor_w * w1;
         }
-        store16(acc + (i - i0), s0);
-        store16(acc + (i - i0) + 16, s1);
+        store(acc + (i - i0), s0);
+        store(acc + (i - i0) + 16, s1);
       }
       for (; i < i0 + m; ++i) {
         float sum = 0.0f;
