@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "flsim/util/error.h"
 
@@ -91,7 +94,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       }
       pixel_sector[p] = sector_of_beam[size_t(b)];
     }
-  // Records sector by sector, each sector's pixels in row order.
+  // Ground-truth records sector by sector, each sector's pixels in row order.
   std::vector<std::vector<int32_t>> by_sector{size_t(sectors)};
   for (size_t p = 0; p < n; ++p) by_sector[size_t(pixel_sector[p])].push_back(int32_t(p));
   for (auto& begin : contest_begin_) begin.assign(size_t(sectors) + 1, 0);
@@ -111,25 +114,43 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       const int32_t* first = splat_cells_.data() + splat_begin_[q];
       const int count = splat_begin_[q + 1] - splat_begin_[q];
       if (count > kMaxContest) {
-        overflow_.insert(overflow_.end(), {p, cell_[q], int32_t(packed[q])});
+        overflow_.push_back(p);
         continue;
       }
       const bool copy = count == 1 && *first == nearest_[q];  // its one cell is the answer either way
       std::vector<int32_t>& records = contests_[size_t(copy ? 0 : count)];
-      records.insert(records.end(), {p, cell_[q], int32_t(packed[q]), nearest_[q]});
+      records.insert(records.end(), {p, nearest_[q]});
       if (!copy) records.insert(records.end(), first, first + count);
     }
     outside_begin_[size_t(s) + 1] = int32_t(outside_.size());
     for (int k = 0; k <= kMaxContest; ++k)
-      contest_begin_[size_t(k)][size_t(s) + 1] = int32_t(contests_[size_t(k)].size() / size_t(4 + k));
-    overflow_begin_[size_t(s) + 1] = int32_t(overflow_.size() / kOverflowStride);
+      contest_begin_[size_t(k)][size_t(s) + 1] = int32_t(contests_[size_t(k)].size() / size_t(2 + k));
+    overflow_begin_[size_t(s) + 1] = int32_t(overflow_.size());
+  }
+
+  // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
+  display_begin_.assign(size_t(sectors) + 1, 0);
+  for (int s = 0; s < sectors; ++s) {
+    for (const int32_t p : by_sector[size_t(s)]) {
+      const size_t q = size_t(p);
+      if (cell_[q] < 0) continue;
+      const bool extend = size_t(display_begin_[size_t(s)]) < display_runs_.size() &&
+                          display_runs_.back().pixel + display_runs_.back().count == p && p % width_ != 0;
+      if (extend)
+        ++display_runs_.back().count;
+      else
+        display_runs_.push_back({p, 1, int32_t(display_cell_.size())});
+      display_cell_.push_back(cell_[q]);
+      display_weights_.push_back(packed[q]);
+    }
+    display_begin_[size_t(s) + 1] = int32_t(display_runs_.size());
   }
 }
 
 void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
-  if (f.polar_u8.capacity() <= f.polar_u8.size())
+  if (f.polar_u8.capacity() < f.polar_u8.size() + SonarFrame::kPolarU8Spare)
     throw Error("fan remap: the frame was not sized by SonarFrame::resize (no spare capacity)");
   for (int32_t i = outside_begin_[size_t(sector)]; i < outside_begin_[size_t(sector) + 1]; ++i) {
     const Span& span = outside_[size_t(i)];
@@ -137,52 +158,85 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     std::fill(f.fan_instance.begin() + span.begin, f.fan_instance.begin() + span.end, uint16_t(0));
     std::fill(f.fan_range.begin() + span.begin, f.fan_range.begin() + span.end, 0.0f);
   }
+  display(f, sector);
   settle<0>(f, sector);
   settle<1>(f, sector);
   settle<2>(f, sector);
   settle<3>(f, sector);
   settle<4>(f, sector);
-  // Pixels with more cells than that (near the apex, where a pixel spans many beams).
-  const uint8_t* __restrict pu8 = f.polar_u8.data();
+  // Pixels with more cells than that.
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
-  const int32_t* r = overflow_.data() + size_t(overflow_begin_[size_t(sector)]) * kOverflowStride;
-  const int32_t* const end = overflow_.data() + size_t(overflow_begin_[size_t(sector) + 1]) * kOverflowStride;
-  for (; r != end; r += kOverflowStride) {
-    const size_t p = size_t(r[0]);
-    f.fan[p] = blend(pu8, r[1], uint32_t(r[2]));
+  for (int32_t i = overflow_begin_[size_t(sector)]; i < overflow_begin_[size_t(sector) + 1]; ++i) {
+    const size_t p = size_t(overflow_[size_t(i)]);
     int32_t best = nearest_[p];
     float best_strength = -1.0f;
     for (int32_t j = splat_begin_[p]; j < splat_begin_[p + 1]; ++j) {
       const int32_t cell = splat_cells_[size_t(j)];
-      if (pid[cell] != 0 && strength[cell] > best_strength) best = cell, best_strength = strength[cell];
+      const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
+      const bool take = s > best_strength;
+      best_strength = take ? s : best_strength;
+      best = take ? cell : best;
     }
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
   }
 }
 
+void FanRemap::display(SonarFrame& f, int band) const {
+  const uint8_t* __restrict pu8 = f.polar_u8.data();
+  uint8_t* __restrict out = f.fan.data();
+  const int32_t* __restrict cells = display_cell_.data();
+  const uint32_t* __restrict weights = display_weights_.data();
+  for (int32_t i = display_begin_[size_t(band)]; i < display_begin_[size_t(band) + 1]; ++i) {
+    const Run run = display_runs_[size_t(i)];
+    const int32_t* c = cells + run.record;
+    const uint32_t* q = weights + run.record;
+    uint8_t* o = out + run.pixel;
+    int j = 0;
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+    // 16 pixels at a time: their corner cells and bin neighbours in two gathers of 32-bit words
+    // (a cell's byte and the next), then blend() in 32-bit lanes, and 16 bytes stored.
+    using Vec16i = int32_t __attribute__((vector_size(64)));
+    using Vec16b = uint8_t __attribute__((vector_size(16)));
+    const auto lerp = [](Vec16i pair, Vec16i w) {  // (a << 8) + (b - a) w
+      const Vec16i a = pair & 0xff, b = (pair >> 8) & 0xff;
+      return (a << 8) + (b - a) * w;
+    };
+    for (; j < run.count; j += 16) {
+      const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, run.count - j)) - 1U);
+      const Vec16i cv = Vec16i(_mm512_maskz_loadu_epi32(lanes, c + j));
+      const Vec16i qv = Vec16i(_mm512_maskz_loadu_epi32(lanes, q + j));
+      const Vec16i wb = qv & int32_t(kWeightMask), wk = (qv >> int32_t(kWeightBits)) & int32_t(kWeightMask);
+      const Vec16i dv = (qv & int32_t(kNextBeam)) != 0 ? cv + bins_ : cv;
+      const Vec16i top = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(cv), pu8, 1)), wk);
+      const Vec16i bot = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(dv), pu8, 1)), wk);
+      const Vec16i v = ((top << 8) + (bot - top) * wb + 32768) >> 16;
+      _mm_mask_storeu_epi8(o + j, lanes, __m128i(__builtin_convertvector(v, Vec16b)));
+    }
+#endif
+    for (; j < run.count; ++j) o[j] = blend(pu8, c[j], q[j]);
+  }
+}
+
 template <int K>
 void FanRemap::settle(SonarFrame& f, int sector) const {
-  const uint8_t* __restrict pu8 = f.polar_u8.data();
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const float* __restrict prange = f.polar_range.data();
-  uint8_t* __restrict fu8 = f.fan.data();
   uint16_t* __restrict fid = f.fan_instance.data();
   float* __restrict frange = f.fan_range.data();
-  constexpr int kStride = 4 + K;
+  constexpr int kStride = 2 + K;
   const std::vector<int32_t>& records = contests_[K];
   const int32_t* __restrict r = records.data() + size_t(contest_begin_[K][size_t(sector)]) * kStride;
   const int32_t* const end = records.data() + size_t(contest_begin_[K][size_t(sector) + 1]) * kStride;
   for (; r != end; r += kStride) {
     const int32_t p = r[0];
-    fu8[p] = blend(pu8, r[1], uint32_t(r[2]));
     // Selects, not branches: which cell wins is unpredictable.
-    int32_t best = r[3];
+    int32_t best = r[1];
     float best_strength = -1.0f;
     for (int j = 0; j < K; ++j) {
-      const int32_t cell = r[4 + j];
+      const int32_t cell = r[2 + j];
       const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
       const bool take = s > best_strength;
       best_strength = take ? s : best_strength;

@@ -571,14 +571,14 @@ void SonarRenderer::formFanIntensity(SonarFrame& f) const {
 void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   // (A copied frame has lost the spare capacity: it is sized afresh.)
   if (beams == n_beams && bins == n_bins && width == w && height == h && !polar.empty() &&
-      polar_u8.capacity() > polar_u8.size())
+      polar_u8.capacity() >= polar_u8.size() + kPolarU8Spare)
     return;
   beams = n_beams, bins = n_bins, width = w, height = h;
   const size_t np = size_t(beams) * bins, nf = size_t(w) * h;
   polar.assign(np, 0.0f);
-  // The fan gather reads each cell's bin neighbour (with weight 0 at the last bin): spare
-  // capacity, zeroed once, keeps that read at the last cell inside the allocation.
-  polar_u8.assign(np + 1, 0);
+  // The fan gather reads each cell with the bytes after it (its bin neighbour has weight 0 at
+  // the last bin): spare capacity, zeroed once, keeps that read inside the allocation.
+  polar_u8.assign(np + kPolarU8Spare, 0);
   polar_u8.resize(np);
   polar_instance.assign(np, 0);
   polar_range.assign(np, 0.0f);

@@ -33,12 +33,12 @@ class FanRemap {
   /// from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
   /// wider than a beam (at 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the
   /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel
-  /// holding its centre and the pixel keeps the id and range of its strongest cell (by
-  /// f.polar, among cells with an echo); pixels no cell centre falls in (where the polar grid
-  /// is coarser than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are
-  /// disjoint and together cover the image, so they can run in parallel. `f` must have been
-  /// sized by SonarFrame::resize (its polar_u8 keeps the spare capacity a read of a last cell's
-  /// bin neighbour reaches into).
+  /// holding its centre and the pixel keeps the id and range of its strongest cell (by f.polar,
+  /// among cells with an echo); pixels no cell centre falls in (where the polar grid is coarser
+  /// than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
+  /// and together cover the image, so they can run in parallel. `f` must have been sized by
+  /// SonarFrame::resize (its polar_u8 keeps the spare capacity the display's reads of a last
+  /// cell's neighbours reach into).
   void gather(SonarFrame& f, int sector) const;
 
   int width() const { return width_; }
@@ -55,8 +55,9 @@ class FanRemap {
   std::vector<int32_t> dk_;       // offset to bin k0 + 1 (0 at the last bin)
   // Compact bilinear weights for the per-frame gather: bits 0-8 beam weight, 9-17 bin weight
   // (in 1/256, so the blend is shifts, not divisions), 18 has next beam. A weight is 0 where
-  // its neighbour does not exist, so the next bin can always be read (the frame keeps spare
-  // capacity past the last).
+  // its neighbour does not exist, so the next bin can always be read (the frame keeps
+  // SonarFrame::kPolarU8Spare bytes of spare capacity past the last cell: the vector blend
+  // reads a cell and the three bytes after it at once).
   static constexpr uint32_t kWeightBits = 9, kWeightMask = (1U << kWeightBits) - 1, kNextBeam = 1U << 18;
   // Pixels outside the fan, as row spans [begin, end) per sector: sector s owns
   // outside_[outside_begin_[s] .. outside_begin_[s + 1]).
@@ -69,20 +70,31 @@ class FanRemap {
   // splat_cells_[splat_begin_[p] .. splat_begin_[p + 1])), in cell order.
   std::vector<int32_t> splat_begin_;
   std::vector<int32_t> splat_cells_;
-  // What gather() reads, one record per in-fan pixel, grouped by the number K of cells centred
-  // in the pixel: a record of contests_[K] is {pixel, cell_, compact weights, nearest cell, its
-  // K cells in cell order}. The display value is blended from the first three; the ground truth
-  // is the strongest of the K cells that has an echo, else the nearest cell. K = 0 also holds
-  // the pixels whose one cell is their nearest (the answer either way), so they are mere copies.
+  // The display values: each sector's in-fan pixels in row order, as runs of consecutive
+  // pixels (sector s owns runs [display_begin_[s], display_begin_[s + 1])). A run's pixels take
+  // their corner cells and compact weights from display_cell_ / display_weights_ from `record`
+  // on; being contiguous, they are blended and stored in whole vectors.
+  struct Run {
+    int32_t pixel, count, record;
+  };
+  std::vector<Run> display_runs_;
+  std::vector<int32_t> display_begin_;
+  std::vector<int32_t> display_cell_;
+  std::vector<uint32_t> display_weights_;
+  // The ground truth, one record per in-fan pixel, grouped by the number K of cells centred in
+  // the pixel: a record of contests_[K] is {pixel, nearest cell, its K cells in cell order}. The
+  // strongest of the K cells that has an echo wins, else the nearest cell. K = 0 also holds the
+  // pixels whose one cell is their nearest (the answer either way), so they are mere copies.
   // Sector s owns records [contest_begin_[K][s], contest_begin_[K][s + 1]) of each K, in row
-  // order. Pixels with more than kMaxContest cells are records {pixel, cell_, weights} of
-  // overflow_, finished from the splat lists.
-  static constexpr int kMaxContest = 4, kOverflowStride = 3;
+  // order. Pixels with more than kMaxContest cells (near the apex, where a pixel spans many
+  // beams) are listed in overflow_ and contested over their splat lists.
+  static constexpr int kMaxContest = 4;
   std::array<std::vector<int32_t>, kMaxContest + 1> contests_;
   std::array<std::vector<int32_t>, kMaxContest + 1> contest_begin_;
   std::vector<int32_t> overflow_;
   std::vector<int32_t> overflow_begin_;
 
+  void display(SonarFrame& f, int band) const;
   template <int K>
   void settle(SonarFrame& f, int sector) const;
   // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.

@@ -44,9 +44,13 @@ struct SonarFrame {
   std::vector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
 
   // Scratch (kept to avoid reallocation).
-  std::vector<float> echo;            // [beam][bin] accumulated echo before leakage
-  std::vector<float> sector_sums;     // [sector][bin] echo summed over each sector's beams
+  std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
+  std::vector<float> sector_sums;  // [sector][bin] echo summed over each sector's beams
   FrameAffinity affinity;
+
+  /// Bytes of zeroed spare capacity polar_u8 keeps past its last cell after resize(): the fan
+  /// gather reads a cell with the bytes after it in one load.
+  static constexpr size_t kPolarU8Spare = 4;
 
   void resize(int n_beams, int n_bins, int w, int h);
   size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
