@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "flsim/util/fast_math.h"
 #include "flsim/util/hash.h"
@@ -22,6 +23,16 @@ using Vec16 = float __attribute__((vector_size(64)));
 using Vec16i = int32_t __attribute__((vector_size(64)));
 using Vec16u = uint32_t __attribute__((vector_size(64)));
 using Vec16s = uint16_t __attribute__((vector_size(32)));
+// Before a loop whose arrays do not overlap (the compiler cannot prove it of local pointers,
+// and too many pairs to check at run time keep it from vectorising).
+#if defined(__clang__)
+#define FLSIM_INDEPENDENT_ITERATIONS _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define FLSIM_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#define FLSIM_INDEPENDENT_ITERATIONS
+#endif
+
 template <typename V, typename T>
 V load(const T* p) {
   V v;
@@ -32,6 +43,28 @@ template <typename V, typename T>
 void store(T* p, const V& v) {
   std::memcpy(p, &v, sizeof v);
 }
+
+// Scratch of formBeam: the beam's hits in [min range, max range) in ray order, a field to an
+// array (so shading works on whole vectors of hits), and every ray's hit distance and surface.
+struct HitTable {
+  std::vector<float> ray_t;        // [ray] hit distance
+  std::vector<int32_t> ray_geom;   // [ray] geometry hit, -1 none
+  std::vector<int32_t> ray, geom;  // [hit] its ray, and geometry
+  std::vector<float> t, nx, ny, nz, dx, dy, dz, px, py, pz, sx, sy, nd, cos_i;
+  std::vector<int32_t> textured;  // -1 textured surface (seabed), 0 not
+  std::vector<float> reflectivity, specular, inv_two_s2, lobe;
+  std::vector<uint16_t> instance;
+  std::vector<float> energy, lo, hi;  // echo energy and range footprint
+  std::vector<uint32_t> key;          // speckle key
+  void resize(size_t rays) {
+    for (auto* v : {&ray_t, &t,  &nx, &ny,    &nz,           &dx,       &dy,         &dz,   &px,     &py, &pz,
+                    &sx,    &sy, &nd, &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy, &lo, &hi})
+      v->resize(rays);
+    for (auto* v : {&ray_geom, &ray, &geom, &textured}) v->resize(rays);
+    instance.resize(rays);
+    key.resize(rays);
+  }
+};
 
 // One-way intensity pattern of a uniform line aperture whose -3 dB full width is `width`.
 double aperturePattern(double angle, double width) {
@@ -221,97 +254,166 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const size_t base = size_t(beam) * rays_per_beam_;
   const int E = config_.elevation_rays;
 
-  // Pass 1: shade every hit of the beam into the per-thread hit table (elevation order).
-  // First the raw hits, then the seabed slopes of all of them (independent lookups into a
-  // texture far larger than the cache, so issued back to back they overlap), then shading.
-  thread_local std::vector<BeamHit> hits;
-  thread_local std::vector<RawHit> raw;
-  thread_local std::vector<int> hit_rays;
-  hits.resize(size_t(rays_per_beam_));
-  raw.resize(size_t(rays_per_beam_));
-  hit_rays.resize(size_t(rays_per_beam_));
-  for (auto& h : hits) h.geom = -1;
+  // Pass 1: shade every hit of the beam in range, in ray order, in the per-thread hit table:
+  // first the raw hits, then the seabed slopes of all of them (independent lookups into a
+  // texture far larger than the cache, so issued back to back they overlap), then the shading,
+  // one field per array so it runs on whole vectors of hits. Every ray's hit distance and
+  // surface are kept too: they bound the neighbours' footprints.
+  thread_local HitTable table;
+  HitTable& ht = table;
+  ht.resize(size_t(rays_per_beam_));
+  std::fill(ht.ray_geom.begin(), ht.ray_geom.end(), -1);
   int n_hits = 0;
   castBeam(beam, R, o, [&](int r, float t, unsigned geom, float nx, float ny, float nz, float dx, float dy, float dz) {
-    BeamHit& h = hits[size_t(r)];
-    h.t = t;
-    h.geom = int(geom);
-    if (t < rmin || t >= rmax) return;  // still recorded: it bounds its neighbours' footprints
-    RawHit& w = raw[size_t(r)];
-    w.nx = nx, w.ny = ny, w.nz = nz, w.dx = dx, w.dy = dy, w.dz = dz;
-    w.px = o.x() + t * dx, w.py = o.y() + t * dy, w.pz = o.z() + t * dz;
-    w.textured = scene_.surface(geom).textured;
-    hit_rays[size_t(n_hits++)] = r;
-  });
-  for (int j = 0; j < n_hits; ++j) {
-    RawHit& w = raw[size_t(hit_rays[size_t(j)])];
-    if (w.textured) texture.slope(w.px, w.py, w.sx, w.sy);
-  }
-  for (int j = 0; j < n_hits; ++j) {
-    const int r = hit_rays[size_t(j)];
-    BeamHit& h = hits[size_t(r)];
-    const RawHit& w = raw[size_t(r)];
-    const float t = h.t;
-    const unsigned geom = unsigned(h.geom);
-    float nx = w.nx, ny = w.ny, nz = w.nz;
-    const float dx = w.dx, dy = w.dy, dz = w.dz;
+    ht.ray_t[size_t(r)] = t;
+    ht.ray_geom[size_t(r)] = int32_t(geom);
+    if (t < rmin || t >= rmax) return;
+    const size_t j = size_t(n_hits++);
     const SurfaceInfo& surf = scene_.surface(geom);
-    float inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
-    nx *= inv, ny *= inv, nz *= inv;
-    const float px = w.px, py = w.py, pz = w.pz;
-    if (surf.textured) {
-      const float sx = w.sx, sy = w.sy;
-      const float sgn = nz >= 0.0f ? 1.0f : -1.0f;
-      nx -= sgn * sx, ny -= sgn * sy;
-      inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
+    ht.ray[j] = r;
+    ht.geom[j] = int32_t(geom);
+    ht.t[j] = t;
+    ht.nx[j] = nx, ht.ny[j] = ny, ht.nz[j] = nz;
+    ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
+    ht.px[j] = o.x() + t * dx, ht.py[j] = o.y() + t * dy, ht.pz[j] = o.z() + t * dz;
+    ht.textured[j] = surf.textured ? -1 : 0;
+    ht.reflectivity[j] = surf.reflectivity;
+    ht.specular[j] = surf.specular;
+    ht.inv_two_s2[j] = surf.inv_two_s2;
+    ht.instance[j] = surf.instance_id;
+  });
+  const int n = n_hits;
+  for (int j = 0; j < n; ++j) {
+    ht.sx[size_t(j)] = ht.sy[size_t(j)] = 0.0f;
+    if (ht.textured[size_t(j)]) texture.slope(ht.px[size_t(j)], ht.py[size_t(j)], ht.sx[size_t(j)], ht.sy[size_t(j)]);
+  }
+  {
+    // Unit normal (perturbed by the relief on the seabed) and its incidence on the ray.
+    float* __restrict nxs = ht.nx.data();
+    float* __restrict nys = ht.ny.data();
+    float* __restrict nzs = ht.nz.data();
+    float* __restrict nds = ht.nd.data();
+    float* __restrict coss = ht.cos_i.data();
+    const float* __restrict sxs = ht.sx.data();
+    const float* __restrict sys = ht.sy.data();
+    const float* __restrict dxs = ht.dx.data();
+    const float* __restrict dys = ht.dy.data();
+    const float* __restrict dzs = ht.dz.data();
+    const int32_t* __restrict textured = ht.textured.data();
+    FLSIM_INDEPENDENT_ITERATIONS
+    for (int j = 0; j < n; ++j) {
+      float nx = nxs[j], ny = nys[j], nz = nzs[j];
+      float inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
       nx *= inv, ny *= inv, nz *= inv;
+      const float sgn = nz >= 0.0f ? 1.0f : -1.0f;
+      float px = nx - sgn * sxs[j], py = ny - sgn * sys[j];
+      const float pinv = 1.0f / std::sqrt(px * px + py * py + nz * nz);
+      px *= pinv, py *= pinv;
+      const float pz = nz * pinv;
+      nx = textured[j] ? px : nx, ny = textured[j] ? py : ny, nz = textured[j] ? pz : nz;
+      nxs[j] = nx, nys[j] = ny, nzs[j] = nz;
+      const float nd = nx * dxs[j] + ny * dys[j] + nz * dzs[j];
+      nds[j] = nd;
+      coss[j] = std::max(std::abs(nd), 1e-3f);
     }
-    const float nd = nx * dx + ny * dy + nz * dz;
-    const float cos_i = std::max(std::abs(nd), 1e-3f);
-    float e = surf.reflectivity * ray_weight_[base + size_t(r)];
-    if (im.incidence) {
-      float term = (1.0f - surf.specular) * cos_i;
-      if (surf.specular > 0.0f) {
-        const float tan2 = (1.0f - cos_i * cos_i) / (cos_i * cos_i);
-        term += surf.specular * std::exp(-tan2 * surf.inv_two_s2);
+  }
+  // The specular lobe, where there is one (assets): a libm call, so a loop of its own.
+  for (int j = 0; j < n; ++j) {
+    ht.lobe[size_t(j)] = 0.0f;
+    if (im.incidence && ht.specular[size_t(j)] > 0.0f) {
+      const float cos_i = ht.cos_i[size_t(j)];
+      const float tan2 = (1.0f - cos_i * cos_i) / (cos_i * cos_i);
+      ht.lobe[size_t(j)] = std::exp(-tan2 * ht.inv_two_s2[size_t(j)]);
+    }
+  }
+  {
+    // Echo energy and range footprint.
+    const float* __restrict nxs = ht.nx.data();
+    const float* __restrict nys = ht.ny.data();
+    const float* __restrict nzs = ht.nz.data();
+    const float* __restrict nds = ht.nd.data();
+    const float* __restrict coss = ht.cos_i.data();
+    const float* __restrict ts = ht.t.data();
+    const float* __restrict refl = ht.reflectivity.data();
+    const float* __restrict spec = ht.specular.data();
+    const float* __restrict lobe = ht.lobe.data();
+    const int32_t* __restrict rays = ht.ray.data();
+    const int32_t* __restrict textured = ht.textured.data();
+    float* __restrict energy = ht.energy.data();
+    float* __restrict los = ht.lo.data();
+    float* __restrict his = ht.hi.data();
+    const float* __restrict weight = ray_weight_.data() + base;
+    const float* __restrict loss = loss_.data();
+    const float* __restrict elx = el_x_.data() + base;
+    const float* __restrict ely = el_y_.data() + base;
+    const float* __restrict elz = el_z_.data() + base;
+    const float* __restrict azx = az_x_.data() + base;
+    const float* __restrict azy = az_y_.data() + base;
+    const int last_bin = bins_ - 1;
+    // One loop per combination of the options (a branch on an option inside would keep it from
+    // vectorising).
+    const auto shade = [&](auto incidence, auto spreading) {
+      FLSIM_INDEPENDENT_ITERATIONS
+      for (int j = 0; j < n; ++j) {
+        const float t = ts[j], nx = nxs[j], ny = nys[j], nz = nzs[j], nd = nds[j], cos_i = coss[j];
+        const int r = rays[j];
+        float e = refl[j] * weight[r];
+        if constexpr (decltype(incidence)::value) {
+          float term = (1.0f - spec[j]) * cos_i;
+          term += spec[j] * lobe[j];  // 0 without a lobe
+          e *= term;
+        }
+        energy[j] = e * loss[std::min(int(t * inv_res), last_bin)];
+        float lo = t, hi = t;
+        if constexpr (decltype(spreading)::value) {
+          // Edges of the ray's elevation extent on the local tangent plane: the rays at phi +-
+          // dphi/2 meet the plane n.x = n.p at R (n.d) / (n.d'), d' = d cos(dphi/2) -+ e_phi
+          // sin(dphi/2).
+          const float ne = nx * (R(0, 0) * elx[r] + R(0, 1) * ely[r] + R(0, 2) * elz[r]) +
+                           ny * (R(1, 0) * elx[r] + R(1, 1) * ely[r] + R(1, 2) * elz[r]) +
+                           nz * (R(2, 0) * elx[r] + R(2, 1) * ely[r] + R(2, 2) * elz[r]);
+          const float a = nd * half_c - ne * half_s, b = nd * half_c + ne * half_s;
+          const float ra = a * nd > 1e-9f ? t * nd / a : t + max_fp;
+          const float rb = b * nd > 1e-9f ? t * nd / b : t + max_fp;
+          // Assets are small and made of many parts: a grazed face must not smear far in range.
+          const float cap = textured[j] ? max_fp : max_fp_asset;
+          lo = std::max(std::min(ra, rb), t - cap);
+          hi = std::min(std::max(ra, rb), t + cap);
+          // Azimuth extent (small: one sub-beam), linearised.
+          const float na = nx * (R(0, 0) * azx[r] + R(0, 1) * azy[r]) + ny * (R(1, 0) * azx[r] + R(1, 1) * azy[r]) +
+                           nz * (R(2, 0) * azx[r] + R(2, 1) * azy[r]);
+          const float daz = 0.5f * t * dtheta * elz[r] * std::abs(na) / cos_i;
+          lo -= daz;
+          hi += daz;
+        }
+        los[j] = lo;
+        his[j] = hi;
       }
-      e *= term;
-    }
-    h.energy = e * loss_[size_t(std::min(int(t * inv_res), bins_ - 1))];
-    h.lo = h.hi = t;
-    if (im.footprint_spreading) {
-      // Edges of the ray's elevation extent on the local tangent plane: the rays at phi +- dphi/2
-      // meet the plane n.x = n.p at R (n.d) / (n.d'), d' = d cos(dphi/2) -+ e_phi sin(dphi/2).
-      const size_t i = base + size_t(r);
-      const float ne = nx * (R(0, 0) * el_x_[i] + R(0, 1) * el_y_[i] + R(0, 2) * el_z_[i]) +
-                       ny * (R(1, 0) * el_x_[i] + R(1, 1) * el_y_[i] + R(1, 2) * el_z_[i]) +
-                       nz * (R(2, 0) * el_x_[i] + R(2, 1) * el_y_[i] + R(2, 2) * el_z_[i]);
-      const float a = nd * half_c - ne * half_s, b = nd * half_c + ne * half_s;
-      const float ra = a * nd > 1e-9f ? t * nd / a : t + max_fp;
-      const float rb = b * nd > 1e-9f ? t * nd / b : t + max_fp;
-      // Assets are small and made of many parts: a grazed face must not smear far in range.
-      const float cap = surf.textured ? max_fp : max_fp_asset;
-      h.lo = std::max(std::min(ra, rb), t - cap);
-      h.hi = std::min(std::max(ra, rb), t + cap);
-      // Azimuth extent (small: one sub-beam), linearised.
-      const float na = nx * (R(0, 0) * az_x_[i] + R(0, 1) * az_y_[i]) + ny * (R(1, 0) * az_x_[i] + R(1, 1) * az_y_[i]) +
-                       nz * (R(2, 0) * az_x_[i] + R(2, 1) * az_y_[i]);
-      const float daz = 0.5f * t * dtheta * el_z_[i] * std::abs(na) / cos_i;
-      h.lo -= daz;
-      h.hi += daz;
-    }
-    h.key = 0;
-    if (im.speckle != SpeckleModel::kOff) {
-      // The scatterer key: a hash of the map-frame cell the ray hit (static scene -> static
-      // speckle), or of the frame and ray in per-frame mode.
-      h.key = uint32_t(im.speckle_mode == SpeckleMode::kScatterer
-                           ? hashKeys(seed, geom,
-                                      hashKeys(uint64_t(int64_t(std::floor(px * inv_cell))),
-                                               uint64_t(int64_t(std::floor(py * inv_cell))),
-                                               uint64_t(int64_t(std::floor(pz * inv_cell)))))
-                           : hashKeys(seed, frame_index, uint64_t(beam), uint64_t(r)));
-    }
-    h.instance = surf.instance_id;
+    };
+    const std::true_type on;
+    const std::false_type off;
+    if (im.incidence && im.footprint_spreading)
+      shade(on, on);
+    else if (im.incidence)
+      shade(on, off);
+    else if (im.footprint_spreading)
+      shade(off, on);
+    else
+      shade(off, off);
+  }
+  if (im.speckle == SpeckleModel::kOff) {
+    std::fill_n(ht.key.begin(), n, 0U);
+  } else if (im.speckle_mode == SpeckleMode::kScatterer) {
+    // The scatterer key: a hash of the map-frame cell the ray hit (static scene -> static
+    // speckle), or of the frame and ray in per-frame mode.
+    for (int j = 0; j < n; ++j)
+      ht.key[size_t(j)] = uint32_t(hashKeys(seed, uint64_t(ht.geom[size_t(j)]),
+                                            hashKeys(uint64_t(int64_t(std::floor(ht.px[size_t(j)] * inv_cell))),
+                                                     uint64_t(int64_t(std::floor(ht.py[size_t(j)] * inv_cell))),
+                                                     uint64_t(int64_t(std::floor(ht.pz[size_t(j)] * inv_cell))))));
+  } else {
+    for (int j = 0; j < n; ++j)
+      ht.key[size_t(j)] = uint32_t(hashKeys(seed, frame_index, uint64_t(beam), uint64_t(ht.ray[size_t(j)])));
   }
 
   // Pass 2: deposit each echo over its range footprint. Where an elevation neighbour hit a
@@ -319,31 +421,32 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   // that neighbour's range, so an echo does not bleed past the end of the object that made it.
   const float fbins = float(bins_);
   int k_lo = bins_, k_hi = 0;  // bins any echo was deposited in (speckle is only drawn there)
-  for (int r = 0; r < rays_per_beam_; ++r) {
-    const BeamHit& h = hits[size_t(r)];
-    if (h.geom < 0 || h.t < rmin || h.t >= rmax) continue;
-    float lo = h.lo, hi = h.hi;
+  for (int j = 0; j < n; ++j) {
+    const int r = ht.ray[size_t(j)];
+    const float t_hit = ht.t[size_t(j)];
+    const int32_t geom = ht.geom[size_t(j)];
+    float lo = ht.lo[size_t(j)], hi = ht.hi[size_t(j)];
     const int k = r % E;
     for (int side = -1; side <= 1; side += 2) {
       if (k + side < 0 || k + side >= E) continue;
-      const BeamHit& n = hits[size_t(r + side)];
-      if (n.geom == h.geom) continue;  // same surface: its footprint takes over where this one ends
-      const float limit = n.geom < 0 ? h.t + max_fp : 0.5f * (h.t + n.t);
-      if (limit > h.t)
-        hi = std::min(hi, std::max(limit, h.t));
+      const int32_t n_geom = ht.ray_geom[size_t(r + side)];
+      if (n_geom == geom) continue;  // same surface: its footprint takes over where this one ends
+      const float limit = n_geom < 0 ? t_hit + max_fp : 0.5f * (t_hit + ht.ray_t[size_t(r + side)]);
+      if (limit > t_hit)
+        hi = std::min(hi, std::max(limit, t_hit));
       else
-        lo = std::max(lo, std::min(limit, h.t));
+        lo = std::max(lo, std::min(limit, t_hit));
     }
     float blo = lo * inv_res, bhi = hi * inv_res;
     if (bhi - blo < 1.0f) {  // narrower than a bin: a one-bin box, i.e. linear interpolation
-      const float c = h.t * inv_res;
+      const float c = t_hit * inv_res;
       blo = c - 0.5f, bhi = c + 0.5f;
     }
     const float width = bhi - blo;
     blo = std::max(0.0f, blo);
     bhi = std::min(fbins, bhi);
     if (bhi <= blo) continue;
-    const float density = h.energy / width;
+    const float density = ht.energy[size_t(j)] / width;
     const int k_end = std::min(bins_, int(std::ceil(bhi)));
     const int k_begin = int(blo);
     k_lo = std::min(k_lo, k_begin);
@@ -351,9 +454,9 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     // Whole vectors of 16 bins from k_begin (most footprints are a few bins: a scalar loop's
     // vector body would rarely run). A bin past the footprint overlaps it by <= 0, clamped to
     // 0: a zero deposit, which changes nothing. Selects, not branches, on the peak test.
-    const Vec16s instance = Vec16s{} + h.instance;
-    const Vec16 t = Vec16{} + h.t;
-    const Vec16u key = Vec16u{} + h.key;
+    const Vec16s instance = Vec16s{} + ht.instance[size_t(j)];
+    const Vec16 t = Vec16{} + t_hit;
+    const Vec16u key = Vec16u{} + ht.key[size_t(j)];
     const Vec16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
     for (int b = k_begin; b < k_end; b += 16) {
       const Vec16 lo_edge = float(b) + lane, hi_edge = lo_edge + 1.0f;

@@ -18,16 +18,6 @@ namespace flsim {
 
 class SonarRenderer {
  public:
-  /// One shaded ray hit of a beam (internal scratch of render()).
-  struct BeamHit {
-    float t;       // [m] hit distance
-    float energy;  // echo energy after losses
-    float lo, hi;  // [m] range extent of the footprint
-    uint32_t key;  // speckle key
-    int geom;      // Embree geometry id, -1 = miss
-    uint16_t instance;
-  };
-
   /// `config` must be valid (validate() is called). `water` gives absorption at the sonar's
   /// frequency; `depth_m` the depth it is evaluated at.
   SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water, double depth_m);
@@ -50,15 +40,6 @@ class SonarRenderer {
   double absorptionDbPerM() const { return absorption_db_per_m_; }
 
  private:
-  // A ray hit as cast, before shading (scratch of formBeam).
-  struct RawHit {
-    float nx, ny, nz;  // geometric normal (not normalised)
-    float dx, dy, dz;  // ray direction in M
-    float px, py, pz;  // [m] hit point in M
-    float sx, sy;      // seabed texture slope (textured surfaces only)
-    bool textured;
-  };
-
   template <typename HitFn>
   void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, HitFn&& on_hit) const;
   void formBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, uint64_t seed,
