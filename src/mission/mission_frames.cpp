@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -72,12 +73,15 @@ MissionFrames renderMissionFrames(const MissionSetup& setup) {
   std::vector<char> rendered(poses.size(), 0);
   tbb::enumerable_thread_specific<SonarFrame> frames;
   // One frame per task: the renderer splits a frame over beams too, and nested TBB loops share
-  // the one pool. The speckle seed is irrelevant to the instance map (see the header).
+  // the one pool. A thread waiting for its frame's beams must not take another pose meanwhile:
+  // it would render that one into the same thread's frame, under the first (isolation keeps it
+  // to the tasks of its own render). The speckle seed is irrelevant to the instance map (see
+  // the header).
   tbb::parallel_for(tbb::blocked_range<size_t>(0, poses.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     SonarFrame& frame = frames.local();
     for (size_t f = r.begin(); f < r.end(); ++f) {
       if (!assetsCanAppear(setup, poses[f])) continue;
-      setup.renderer().render(poses[f], 0, f, frame);
+      tbb::this_task_arena::isolate([&] { setup.renderer().render(poses[f], 0, f, frame); });
       out.asset_pixels[f] = assetPixelCounts(frame, assets);
       rendered[f] = 1;
     }
