@@ -62,16 +62,25 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
     renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
   }
   std::vector<double> cast_s, render_s;
+  std::vector<SonarRenderer::StageTimes> stages;
   for (int r = 0; r < ctx.rounds; ++r) {
     auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < ctx.frames; ++i) sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
     auto t1 = std::chrono::steady_clock::now();
-    for (int i = 0; i < ctx.frames; ++i) renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
+    SonarRenderer::StageTimes round;
+    for (int i = 0; i < ctx.frames; ++i)
+      renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame, &round);
     auto t2 = std::chrono::steady_clock::now();
     cast_s.push_back(seconds(t0, t1) / ctx.frames);
     render_s.push_back(seconds(t1, t2) / ctx.frames);
+    stages.push_back(round);
   }
   const double cast = median(cast_s), full = median(render_s);
+  // Where the frame's time goes, in the round whose frame time is the median.
+  const size_t mid = size_t(std::find(render_s.begin(), render_s.end(), full) - render_s.begin());
+  report["render_form_us"] = stages[mid].form_s / ctx.frames * 1e6;
+  report["render_leak_us"] = stages[mid].leak_s / ctx.frames * 1e6;
+  report["render_gather_us"] = stages[mid].gather_s / ctx.frames * 1e6;
   const double rays_per_frame = double(config.raysPerFrame());
   report["rays_per_frame"] = rays_per_frame;
   report["bare_raycast_fps"] = 1.0 / cast;

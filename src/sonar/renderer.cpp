@@ -5,6 +5,7 @@
 #include <tbb/partitioner.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
@@ -619,7 +620,8 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   }
 }
 
-void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& f) const {
+void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& f,
+                           StageTimes* times) const {
   const int B = config_.num_beams;
   f.resize(B, bins_, int(projection_.width), int(projection_.height));
   const Eigen::Matrix3f R = X_MS.linear().cast<float>();
@@ -633,6 +635,14 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   const bool sidelobes = config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0;
   f.sector_sums.resize(size_t(remap_.sectors()) * bins_);
   const tbb::blocked_range<int> sectors(0, remap_.sectors(), 1);
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point mark = times ? Clock::now() : Clock::time_point{};
+  const auto lap = [&](double StageTimes::*stage) {
+    if (!times) return;
+    const Clock::time_point now = Clock::now();
+    times->*stage += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
@@ -650,6 +660,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
         }
       },
       affinity);
+  lap(&StageTimes::form_s);
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
@@ -658,12 +669,14 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
           leakAndCompress(sector_begin_[size_t(s)], sector_begin_[size_t(s) + 1], seed, frame_index, f);
       },
       affinity);
+  lap(&StageTimes::leak_s);
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
         for (int s = r.begin(); s != r.end(); ++s) remap_.gather(f, s);
       },
       affinity);
+  lap(&StageTimes::gather_s);
 }
 
 void SonarRenderer::formFanIntensity(SonarFrame& f) const {

@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -176,6 +177,28 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   r.render(sonarPose(c), 42, 7, copy);
   EXPECT_EQ(copy.fan, one.fan);
   EXPECT_EQ(copy.fan_range, one.fan_range);
+}
+
+TEST(Renderer, StageTimesAddUpWithinTheFrameAndChangeNothing) {
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  const SonarConfig c;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame plain, timed;
+  r.render(sonarPose(c), 42, 7, plain);
+  r.render(sonarPose(c), 42, 7, timed);  // sized: what follows is the stages alone
+  SonarRenderer::StageTimes times;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 3; ++i) r.render(sonarPose(c), 42, 7, timed, &times);  // times add up
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(times.form_s, 0.0);
+  EXPECT_GT(times.leak_s, 0.0);
+  EXPECT_GT(times.gather_s, 0.0);
+  const double sum = times.form_s + times.leak_s + times.gather_s;
+  EXPECT_LE(sum, wall);  // each stage timed once, within the renders
+  EXPECT_EQ(timed.polar, plain.polar);
+  EXPECT_EQ(timed.fan, plain.fan);
+  EXPECT_EQ(timed.fan_instance, plain.fan_instance);
 }
 
 TEST(Renderer, LinearCompressionEqualsItsGammaTable) {

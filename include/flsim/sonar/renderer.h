@@ -22,9 +22,18 @@ class SonarRenderer {
   /// frequency; `depth_m` the depth it is evaluated at.
   SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water, double depth_m);
 
+  /// Wall time of each stage of render(), added to by every call given one [s].
+  struct StageTimes {
+    double form_s{0.0};    // casting, shading and echo deposit (and the sector sums)
+    double leak_s{0.0};    // azimuth leakage, noise, TVG and compression
+    double gather_s{0.0};  // the fan images and their ground truth
+  };
+
   /// Renders the frame seen from X_MS (the sonar frame in the map frame).
-  /// `seed` fixes the speckle of the scene; `frame_index` the per-frame noise.
-  void render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& frame) const;
+  /// `seed` fixes the speckle of the scene; `frame_index` the per-frame noise. With `times`,
+  /// each stage's wall time is added to it (the output does not change).
+  void render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& frame,
+              StageTimes* times = nullptr) const;
 
   /// The benchmark baseline: casts exactly the rays render() casts, the same way, and does no
   /// image formation. Returns the number of hits (so the work cannot be optimised away).
