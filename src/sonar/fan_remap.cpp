@@ -10,6 +10,19 @@
 #include "flsim/util/error.h"
 
 namespace flsim {
+namespace {
+
+// One step of a pixel's ground-truth contest: `cell` wins if it has an echo (an instance) and is
+// stronger than the best so far. Selects, not branches: which cell wins is unpredictable.
+inline void contest(int32_t cell, const uint16_t* __restrict pid, const float* __restrict strength, int32_t& best,
+                    float& best_strength) {
+  const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
+  const bool take = s > best_strength;
+  best_strength = take ? s : best_strength;
+  best = take ? cell : best;
+}
+
+}  // namespace
 
 FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m,
                    const std::vector<int>& sector_begin)
@@ -171,24 +184,19 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     const size_t p = size_t(overflow_[size_t(i)]);
     int32_t best = nearest_[p];
     float best_strength = -1.0f;
-    for (int32_t j = splat_begin_[p]; j < splat_begin_[p + 1]; ++j) {
-      const int32_t cell = splat_cells_[size_t(j)];
-      const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
-      const bool take = s > best_strength;
-      best_strength = take ? s : best_strength;
-      best = take ? cell : best;
-    }
+    for (int32_t j = splat_begin_[p]; j < splat_begin_[p + 1]; ++j)
+      contest(splat_cells_[size_t(j)], pid, strength, best, best_strength);
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
   }
 }
 
-void FanRemap::display(SonarFrame& f, int band) const {
+void FanRemap::display(SonarFrame& f, int sector) const {
   const uint8_t* __restrict pu8 = f.polar_u8.data();
   uint8_t* __restrict out = f.fan.data();
   const int32_t* __restrict cells = display_cell_.data();
   const uint32_t* __restrict weights = display_weights_.data();
-  for (int32_t i = display_begin_[size_t(band)]; i < display_begin_[size_t(band) + 1]; ++i) {
+  for (int32_t i = display_begin_[size_t(sector)]; i < display_begin_[size_t(sector) + 1]; ++i) {
     const Run run = display_runs_[size_t(i)];
     const int32_t* c = cells + run.record;
     const uint32_t* q = weights + run.record;
@@ -232,16 +240,9 @@ void FanRemap::settle(SonarFrame& f, int sector) const {
   const int32_t* const end = records.data() + size_t(contest_begin_[K][size_t(sector) + 1]) * kStride;
   for (; r != end; r += kStride) {
     const int32_t p = r[0];
-    // Selects, not branches: which cell wins is unpredictable.
     int32_t best = r[1];
     float best_strength = -1.0f;
-    for (int j = 0; j < K; ++j) {
-      const int32_t cell = r[2 + j];
-      const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
-      const bool take = s > best_strength;
-      best_strength = take ? s : best_strength;
-      best = take ? cell : best;
-    }
+    for (int j = 0; j < K; ++j) contest(r[2 + j], pid, strength, best, best_strength);
     fid[p] = pid[best];
     frange[p] = prange[best];
   }

@@ -260,8 +260,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   // texture far larger than the cache, so issued back to back they overlap), then the shading,
   // one field per array so it runs on whole vectors of hits. Every ray's hit distance and
   // surface are kept too: they bound the neighbours' footprints.
-  thread_local HitTable table;
-  HitTable& ht = table;
+  thread_local HitTable ht;
   ht.resize(size_t(rays_per_beam_));
   std::fill(ht.ray_geom.begin(), ht.ray_geom.end(), -1);
   int n_hits = 0;
@@ -289,18 +288,35 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     if (ht.textured[size_t(j)]) texture.slope(ht.px[size_t(j)], ht.py[size_t(j)], ht.sx[size_t(j)], ht.sy[size_t(j)]);
   }
   {
-    // Unit normal (perturbed by the relief on the seabed) and its incidence on the ray.
+    // The table's fields as arrays (they do not overlap), and the ray table's at this beam.
     float* __restrict nxs = ht.nx.data();
     float* __restrict nys = ht.ny.data();
     float* __restrict nzs = ht.nz.data();
     float* __restrict nds = ht.nd.data();
     float* __restrict coss = ht.cos_i.data();
+    float* __restrict lobe = ht.lobe.data();
+    float* __restrict energy = ht.energy.data();
+    float* __restrict los = ht.lo.data();
+    float* __restrict his = ht.hi.data();
     const float* __restrict sxs = ht.sx.data();
     const float* __restrict sys = ht.sy.data();
     const float* __restrict dxs = ht.dx.data();
     const float* __restrict dys = ht.dy.data();
     const float* __restrict dzs = ht.dz.data();
+    const float* __restrict ts = ht.t.data();
+    const float* __restrict refl = ht.reflectivity.data();
+    const float* __restrict spec = ht.specular.data();
+    const float* __restrict inv_two_s2 = ht.inv_two_s2.data();
+    const int32_t* __restrict rays = ht.ray.data();
     const int32_t* __restrict textured = ht.textured.data();
+    const float* __restrict weight = ray_weight_.data() + base;
+    const float* __restrict loss = loss_.data();
+    const float* __restrict elx = el_x_.data() + base;
+    const float* __restrict ely = el_y_.data() + base;
+    const float* __restrict elz = el_z_.data() + base;
+    const float* __restrict azx = az_x_.data() + base;
+    const float* __restrict azy = az_y_.data() + base;
+    // Unit normal (perturbed by the relief on the seabed) and its incidence on the ray.
     FLSIM_INDEPENDENT_ITERATIONS
     for (int j = 0; j < n; ++j) {
       float nx = nxs[j], ny = nys[j], nz = nzs[j];
@@ -317,39 +333,16 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       nds[j] = nd;
       coss[j] = std::max(std::abs(nd), 1e-3f);
     }
-  }
-  // The specular lobe, where there is one (assets): a libm call, so a loop of its own.
-  for (int j = 0; j < n; ++j) {
-    ht.lobe[size_t(j)] = 0.0f;
-    if (im.incidence && ht.specular[size_t(j)] > 0.0f) {
-      const float cos_i = ht.cos_i[size_t(j)];
-      const float tan2 = (1.0f - cos_i * cos_i) / (cos_i * cos_i);
-      ht.lobe[size_t(j)] = std::exp(-tan2 * ht.inv_two_s2[size_t(j)]);
+    // The specular lobe, where there is one (assets): a libm call, so a loop of its own.
+    for (int j = 0; j < n; ++j) {
+      lobe[j] = 0.0f;
+      if (im.incidence && spec[j] > 0.0f) {
+        const float cos_i = coss[j];
+        const float tan2 = (1.0f - cos_i * cos_i) / (cos_i * cos_i);
+        lobe[j] = std::exp(-tan2 * inv_two_s2[j]);
+      }
     }
-  }
-  {
     // Echo energy and range footprint.
-    const float* __restrict nxs = ht.nx.data();
-    const float* __restrict nys = ht.ny.data();
-    const float* __restrict nzs = ht.nz.data();
-    const float* __restrict nds = ht.nd.data();
-    const float* __restrict coss = ht.cos_i.data();
-    const float* __restrict ts = ht.t.data();
-    const float* __restrict refl = ht.reflectivity.data();
-    const float* __restrict spec = ht.specular.data();
-    const float* __restrict lobe = ht.lobe.data();
-    const int32_t* __restrict rays = ht.ray.data();
-    const int32_t* __restrict textured = ht.textured.data();
-    float* __restrict energy = ht.energy.data();
-    float* __restrict los = ht.lo.data();
-    float* __restrict his = ht.hi.data();
-    const float* __restrict weight = ray_weight_.data() + base;
-    const float* __restrict loss = loss_.data();
-    const float* __restrict elx = el_x_.data() + base;
-    const float* __restrict ely = el_y_.data() + base;
-    const float* __restrict elz = el_z_.data() + base;
-    const float* __restrict azx = az_x_.data() + base;
-    const float* __restrict azy = az_y_.data() + base;
     const int last_bin = bins_ - 1;
     // One loop per combination of the options (a branch on an option inside would keep it from
     // vectorising).

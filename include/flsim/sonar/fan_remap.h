@@ -94,7 +94,7 @@ class FanRemap {
   std::vector<int32_t> overflow_;
   std::vector<int32_t> overflow_begin_;
 
-  void display(SonarFrame& f, int band) const;
+  void display(SonarFrame& f, int sector) const;
   template <int K>
   void settle(SonarFrame& f, int sector) const;
   // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.
