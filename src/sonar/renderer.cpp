@@ -170,32 +170,46 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const size_t base = size_t(beam) * rays_per_beam_;
   RTCRayHit16 rh;
   alignas(64) int valid[kPacket];
-  alignas(64) float dx[kPacket], dy[kPacket], dz[kPacket];
+  float* dx = rh.ray.dir_x;
+  float* dy = rh.ray.dir_y;
+  float* dz = rh.ray.dir_z;
+  // The packet's constant fields, set once: Embree only writes tfar and the hit, which are reset
+  // for every packet with the directions.
+  for (int l = 0; l < kPacket; ++l) {
+    rh.ray.org_x[l] = o.x();
+    rh.ray.org_y[l] = o.y();
+    rh.ray.org_z[l] = o.z();
+    rh.ray.tnear[l] = 0.0f;
+    rh.ray.time[l] = 0.0f;
+    rh.ray.mask[l] = 0xffffffffu;
+    rh.ray.id[l] = unsigned(l);
+    rh.ray.flags[l] = 0;
+  }
+  const float* __restrict sxs = dir_x_.data() + base;
+  const float* __restrict sys = dir_y_.data() + base;
+  const float* __restrict szs = dir_z_.data() + base;
   for (int r0 = 0; r0 < rays_per_beam_; r0 += kPacket) {
     const int count = std::min(kPacket, rays_per_beam_ - r0);
-    for (int l = 0; l < kPacket; ++l) {
-      const bool on = l < count;
-      valid[l] = on ? -1 : 0;
-      const size_t i = base + size_t(on ? r0 + l : r0);
-      const float sx = dir_x_[i], sy = dir_y_[i], sz = dir_z_[i];
-      dx[l] = R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz;
-      dy[l] = R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz;
-      dz[l] = R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz;
-      rh.ray.org_x[l] = o.x();
-      rh.ray.org_y[l] = o.y();
-      rh.ray.org_z[l] = o.z();
-      rh.ray.dir_x[l] = dx[l];
-      rh.ray.dir_y[l] = dy[l];
-      rh.ray.dir_z[l] = dz[l];
-      rh.ray.tnear[l] = 0.0f;
-      rh.ray.tfar[l] = tfar;
-      rh.ray.time[l] = 0.0f;
-      rh.ray.mask[l] = 0xffffffffu;
-      rh.ray.id[l] = unsigned(l);
-      rh.ray.flags[l] = 0;
-      rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    if (count == kPacket) {  // a whole packet: the rotation on vectors
+      const Vec16 sx = load<Vec16>(sxs + r0), sy = load<Vec16>(sys + r0), sz = load<Vec16>(szs + r0);
+      store(dx, R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz);
+      store(dy, R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz);
+      store(dz, R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz);
+      std::fill_n(valid, kPacket, -1);
+    } else {  // the last lanes repeat the first ray, masked off
+      for (int l = 0; l < kPacket; ++l) {
+        const bool on = l < count;
+        valid[l] = on ? -1 : 0;
+        const int i = on ? r0 + l : r0;
+        const float sx = sxs[i], sy = sys[i], sz = szs[i];
+        dx[l] = R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz;
+        dy[l] = R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz;
+        dz[l] = R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz;
+      }
     }
+    std::fill_n(rh.ray.tfar, kPacket, tfar);
+    std::fill_n(rh.hit.geomID, kPacket, RTC_INVALID_GEOMETRY_ID);
+    std::fill_n(rh.hit.instID[0], kPacket, RTC_INVALID_GEOMETRY_ID);
     rtcIntersect16(valid, scene_.handle(), &ctx, &rh);
     for (int l = 0; l < count; ++l) {
       if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
