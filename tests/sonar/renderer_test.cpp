@@ -331,6 +331,54 @@ TEST(Renderer, CastOnlyCastsEveryRayOfTheFrame) {
   EXPECT_EQ(r.castOnly(down), c.raysPerFrame());  // looking straight down: everything hits
 }
 
+// Rays per beam that do not fill whole 16-ray packets (20 = 16 + 4, 30 = 16 + 14 with sub-beam
+// rays): the last packet's idle lanes must neither cast nor count. Against the hits worked out
+// from the ray geometry (a flat seabed 10 m down, the tilted sonar 3 m above it).
+TEST(Renderer, PartialPacketsCastExactlyTheirRays) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  for (const auto& [elevation, subbeam] : {std::pair{20, 1}, std::pair{10, 3}}) {
+    SonarConfig c;
+    c.elevation_rays = elevation;
+    c.subbeam_rays = subbeam;
+    const SonarRenderer r(rays, c, scene.description.water, kDepth);
+    const Isometry3 X = sonarPose(c);
+    const std::vector<double> bearings = c.bearings();
+    long expected = 0, borderline = 0;
+    for (size_t b = 0; b < bearings.size(); ++b) {
+      // The beam's azimuth extent, which its sub-beam rays tile (spacing to the neighbours).
+      const size_t lo = b == 0 ? 0 : b - 1, hi = std::min(b + 1, bearings.size() - 1);
+      const double width = (bearings[hi] - bearings[lo]) / double(hi - lo);
+      for (int s = 0; s < subbeam; ++s)
+        for (int k = 0; k < elevation; ++k) {
+          const double theta = bearings[b] + ((s + 0.5) / subbeam - 0.5) * width;
+          const double phi = -c.vertical_aperture_rad / 2 + (k + 0.5) * c.vertical_aperture_rad / elevation;
+          const Vector3 d = X.linear() * Vector3(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta),
+                                                 std::sin(phi));
+          if (d.z() >= 0.0) continue;
+          const double t = (X.translation().z() + kDepth) / -d.z();
+          if (std::abs(t - c.max_range_m) < 0.05) ++borderline;
+          else if (t < c.max_range_m) ++expected;
+        }
+    }
+    const long hits = r.castOnly(X);
+    const Isometry3 down = X * Eigen::AngleAxisd(kPi / 2 - degToRad(10.0), Vector3::UnitY());
+    EXPECT_EQ(r.castOnly(down), c.raysPerFrame()) << elevation << " x " << subbeam;  // every ray, once
+    EXPECT_GE(hits, expected) << elevation << " x " << subbeam;
+    EXPECT_LE(hits, expected + borderline) << elevation << " x " << subbeam;
+    EXPECT_LT(borderline, expected / 50);
+    // And the full frame forms from the same rays: both sizes render, thread count aside.
+    SonarFrame one, two;
+    {
+      tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
+      r.render(X, 1, 0, one);
+    }
+    r.render(X, 1, 0, two);
+    EXPECT_EQ(one.polar_u8, two.polar_u8);
+    EXPECT_GT(std::count(one.polar_instance.begin(), one.polar_instance.end(), kSeabedInstance), 0);
+  }
+}
+
 }  // namespace
 }  // namespace flsim
 
