@@ -482,21 +482,19 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       store(inst + b, take16 ? instance : load<Vec16s>(inst + b));
     }
   }
-  std::copy_n(echo, bins_, &f.echo[row]);
-  std::copy_n(inst, bins_, &f.polar_instance[row]);
-  std::copy_n(range, bins_, &f.polar_range[row]);
-  echo = &f.echo[row];
-
   // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
   // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
-  // scene and decorrelate as the scatterers in them change).
-  // Bins outside [k_lo, k_hi) hold no echo, and 0 times a variate stays 0.
+  // scene and decorrelate as the scatterers in them change). Applied in the row, before it is
+  // copied to the frame. Bins outside [k_lo, k_hi) hold no echo, and 0 times a variate stays 0.
   if (im.speckle == SpeckleModel::kExponential) {
     for (int k = k_lo; k < k_hi; ++k) echo[k] *= exponentialFromBits(streamBits(keys[k], uint32_t(k)));
   } else if (im.speckle == SpeckleModel::kRayleigh) {  // unit-mean Rayleigh: sqrt(4/pi Exp(1))
     for (int k = k_lo; k < k_hi; ++k)
       echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
   }
+  std::copy_n(echo, bins_, &f.echo[row]);
+  std::copy_n(inst, bins_, &f.polar_instance[row]);
+  std::copy_n(range, bins_, &f.polar_range[row]);
 }
 
 void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t frame_index, SonarFrame& f) const {
