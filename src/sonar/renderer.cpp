@@ -13,6 +13,10 @@
 #include "flsim/util/fast_math.h"
 #include "flsim/util/hash.h"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace flsim {
 namespace {
 
@@ -161,8 +165,9 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   remap_ = FanRemap(projection_, bearings_, bins_, res, sector_begin_);
 }
 
-template <typename HitFn>
-void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, HitFn&& on_hit) const {
+template <typename PacketFn>
+void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o,
+                             PacketFn&& on_packet) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -211,11 +216,7 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     std::fill_n(rh.hit.geomID, kPacket, RTC_INVALID_GEOMETRY_ID);
     std::fill_n(rh.hit.instID[0], kPacket, RTC_INVALID_GEOMETRY_ID);
     rtcIntersect16(valid, scene_.handle(), &ctx, &rh);
-    for (int l = 0; l < count; ++l) {
-      if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
-      on_hit(r0 + l, rh.ray.tfar[l], rh.hit.geomID[l], rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l], dx[l], dy[l],
-             dz[l]);
-    }
+    on_packet(r0, count, rh);
   }
 }
 
@@ -226,7 +227,9 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
   tbb::parallel_for(tbb::blocked_range<int>(0, config_.num_beams, 4), [&](const tbb::blocked_range<int>& r) {
     for (int b = r.begin(); b != r.end(); ++b) {
       long h = 0;
-      castBeam(b, R, o, [&](int, float, unsigned, float, float, float, float, float, float) { ++h; });
+      castBeam(b, R, o, [&](int, int count, const RTCRayHit16& rh) {
+        for (int l = 0; l < count; ++l) h += rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+      });
       hits[size_t(b)] = h;
     }
   });
@@ -275,26 +278,73 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   // one field per array so it runs on whole vectors of hits. Every ray's hit distance and
   // surface are kept too: they bound the neighbours' footprints.
   thread_local HitTable ht;
-  ht.resize(size_t(rays_per_beam_));
-  std::fill(ht.ray_geom.begin(), ht.ray_geom.end(), -1);
+  ht.resize(size_t(rays_per_beam_) + kPacket);
   int n_hits = 0;
-  castBeam(beam, R, o, [&](int r, float t, unsigned geom, float nx, float ny, float nz, float dx, float dy, float dz) {
-    ht.ray_t[size_t(r)] = t;
-    ht.ray_geom[size_t(r)] = int32_t(geom);
-    if (t < rmin || t >= rmax) return;
-    const size_t j = size_t(n_hits++);
-    const SurfaceInfo& surf = scene_.surface(geom);
-    ht.ray[j] = r;
-    ht.geom[j] = int32_t(geom);
-    ht.t[j] = t;
-    ht.nx[j] = nx, ht.ny[j] = ny, ht.nz[j] = nz;
-    ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
-    ht.px[j] = o.x() + t * dx, ht.py[j] = o.y() + t * dy, ht.pz[j] = o.z() + t * dz;
-    ht.textured[j] = surf.textured ? -1 : 0;
-    ht.reflectivity[j] = surf.reflectivity;
-    ht.specular[j] = surf.specular;
-    ht.inv_two_s2[j] = surf.inv_two_s2;
-    ht.instance[j] = surf.instance_id;
+  castBeam(beam, R, o, [&](int r0, int count, const RTCRayHit16& rh) {
+    const int j0 = n_hits;
+    int32_t* __restrict ray_geom = ht.ray_geom.data() + r0;
+    float* __restrict ray_t = ht.ray_t.data() + r0;
+#if defined(__AVX512F__)
+    // On vectors: every lane's distance and surface by ray (a miss keeps tfar and the invalid
+    // id, -1), and the hits in range appended in ray order by compressing the lanes (the table
+    // has kPacket spare entries for the whole-vector stores).
+    const __mmask16 lanes = _cvtu32_mask16((1U << count) - 1U);
+    const __m512i geom = _mm512_loadu_si512(rh.hit.geomID);
+    const __m512 t = _mm512_loadu_ps(rh.ray.tfar);
+    _mm512_mask_storeu_ps(ray_t, lanes, t);
+    _mm512_mask_storeu_epi32(ray_geom, lanes, geom);
+    const __mmask16 hit = _mm512_mask_cmpneq_epi32_mask(lanes, geom, _mm512_set1_epi32(-1));
+    const __mmask16 in = _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(hit, t, _mm512_set1_ps(rmin), _CMP_GE_OQ),
+                                                 t, _mm512_set1_ps(rmax), _CMP_LT_OQ);
+    const auto put = [&](std::vector<float>& v, __m512 x) {
+      _mm512_storeu_ps(v.data() + j0, _mm512_maskz_compress_ps(in, x));
+    };
+    const auto puti = [&](std::vector<int32_t>& v, __m512i x) {
+      _mm512_storeu_si512(v.data() + j0, _mm512_maskz_compress_epi32(in, x));
+    };
+    const __m512 dxv = _mm512_loadu_ps(rh.ray.dir_x), dyv = _mm512_loadu_ps(rh.ray.dir_y),
+                 dzv = _mm512_loadu_ps(rh.ray.dir_z);
+    puti(ht.ray, _mm512_add_epi32(_mm512_set1_epi32(r0), _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
+                                                                           12, 13, 14, 15)));
+    puti(ht.geom, geom);
+    put(ht.t, t);
+    put(ht.nx, _mm512_loadu_ps(rh.hit.Ng_x));
+    put(ht.ny, _mm512_loadu_ps(rh.hit.Ng_y));
+    put(ht.nz, _mm512_loadu_ps(rh.hit.Ng_z));
+    put(ht.dx, dxv);
+    put(ht.dy, dyv);
+    put(ht.dz, dzv);
+    // o + t d as the scalar path computes it (a product, then a sum: no fused multiply-add).
+    put(ht.px, _mm512_add_ps(_mm512_set1_ps(o.x()), _mm512_mul_ps(t, dxv)));
+    put(ht.py, _mm512_add_ps(_mm512_set1_ps(o.y()), _mm512_mul_ps(t, dyv)));
+    put(ht.pz, _mm512_add_ps(_mm512_set1_ps(o.z()), _mm512_mul_ps(t, dzv)));
+    n_hits += __builtin_popcount(unsigned(in));
+#else
+    for (int l = 0; l < count; ++l) {
+      ray_t[l] = rh.ray.tfar[l];
+      ray_geom[l] = int32_t(rh.hit.geomID[l]);
+      if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+      const float t = rh.ray.tfar[l];
+      if (t < rmin || t >= rmax) continue;
+      const size_t j = size_t(n_hits++);
+      ht.ray[j] = r0 + l;
+      ht.geom[j] = int32_t(rh.hit.geomID[l]);
+      ht.t[j] = t;
+      ht.nx[j] = rh.hit.Ng_x[l], ht.ny[j] = rh.hit.Ng_y[l], ht.nz[j] = rh.hit.Ng_z[l];
+      const float dx = rh.ray.dir_x[l], dy = rh.ray.dir_y[l], dz = rh.ray.dir_z[l];
+      ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
+      ht.px[j] = o.x() + t * dx, ht.py[j] = o.y() + t * dy, ht.pz[j] = o.z() + t * dz;
+    }
+#endif
+    // The surfaces' properties.
+    for (int j = j0; j < n_hits; ++j) {
+      const SurfaceInfo& surf = scene_.surface(unsigned(ht.geom[size_t(j)]));
+      ht.textured[size_t(j)] = surf.textured ? -1 : 0;
+      ht.reflectivity[size_t(j)] = surf.reflectivity;
+      ht.specular[size_t(j)] = surf.specular;
+      ht.inv_two_s2[size_t(j)] = surf.inv_two_s2;
+      ht.instance[size_t(j)] = surf.instance_id;
+    }
   });
   const int n = n_hits;
   for (int j = 0; j < n; ++j) {

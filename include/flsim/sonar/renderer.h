@@ -49,8 +49,10 @@ class SonarRenderer {
   double absorptionDbPerM() const { return absorption_db_per_m_; }
 
  private:
-  template <typename HitFn>
-  void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, HitFn&& on_hit) const;
+  /// Casts the beam's rays as 16-ray packets; after each, on_packet(first ray, rays in the
+  /// packet, the packet with its hits).
+  template <typename PacketFn>
+  void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, PacketFn&& on_packet) const;
   void formBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, uint64_t seed,
                 uint64_t frame_index, SonarFrame& f) const;
   void leakAndCompress(int beam_begin, int beam_end, uint64_t seed, uint64_t frame_index, SonarFrame& f) const;
