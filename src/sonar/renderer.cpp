@@ -178,9 +178,11 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   float* dx = rh.ray.dir_x;
   float* dy = rh.ray.dir_y;
   float* dz = rh.ray.dir_z;
-  // The packet's constant fields, set once: Embree only writes tfar and the hit, which are reset
-  // for every packet with the directions.
+  // The packet's constant fields, set once. Embree writes only tfar and the hit, and only on a
+  // hit: tfar and the hit ids are reset for every packet with the directions, and the normal
+  // is set here so a lane that missed holds a value (the vector path loads every lane).
   for (int l = 0; l < kPacket; ++l) {
+    rh.hit.Ng_x[l] = rh.hit.Ng_y[l] = rh.hit.Ng_z[l] = 0.0f;
     rh.ray.org_x[l] = o.x();
     rh.ray.org_y[l] = o.y();
     rh.ray.org_z[l] = o.z();
@@ -314,10 +316,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     put(ht.dx, dxv);
     put(ht.dy, dyv);
     put(ht.dz, dzv);
-    // o + t d as the scalar path computes it (a product, then a sum: no fused multiply-add).
-    put(ht.px, _mm512_add_ps(_mm512_set1_ps(o.x()), _mm512_mul_ps(t, dxv)));
-    put(ht.py, _mm512_add_ps(_mm512_set1_ps(o.y()), _mm512_mul_ps(t, dyv)));
-    put(ht.pz, _mm512_add_ps(_mm512_set1_ps(o.z()), _mm512_mul_ps(t, dzv)));
+    // o + t d fused, in both paths (so they agree whatever the compiler's contraction setting).
+    put(ht.px, _mm512_fmadd_ps(t, dxv, _mm512_set1_ps(o.x())));
+    put(ht.py, _mm512_fmadd_ps(t, dyv, _mm512_set1_ps(o.y())));
+    put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
     n_hits += __builtin_popcount(unsigned(in));
 #else
     for (int l = 0; l < count; ++l) {
@@ -325,7 +327,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       ray_geom[l] = int32_t(rh.hit.geomID[l]);
       if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
       const float t = rh.ray.tfar[l];
-      if (t < rmin || t >= rmax) continue;
+      if (!(t >= rmin && t < rmax)) continue;  // as the vector path's ordered comparisons
       const size_t j = size_t(n_hits++);
       ht.ray[j] = r0 + l;
       ht.geom[j] = int32_t(rh.hit.geomID[l]);
@@ -333,7 +335,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       ht.nx[j] = rh.hit.Ng_x[l], ht.ny[j] = rh.hit.Ng_y[l], ht.nz[j] = rh.hit.Ng_z[l];
       const float dx = rh.ray.dir_x[l], dy = rh.ray.dir_y[l], dz = rh.ray.dir_z[l];
       ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
-      ht.px[j] = o.x() + t * dx, ht.py[j] = o.y() + t * dy, ht.pz[j] = o.z() + t * dz;
+      ht.px[j] = std::fma(t, dx, o.x()), ht.py[j] = std::fma(t, dy, o.y()), ht.pz[j] = std::fma(t, dz, o.z());
     }
 #endif
     // The surfaces' properties.

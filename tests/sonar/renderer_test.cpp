@@ -332,12 +332,13 @@ TEST(Renderer, CastOnlyCastsEveryRayOfTheFrame) {
 }
 
 // Rays per beam that do not fill whole 16-ray packets (20 = 16 + 4, 30 = 16 + 14 with sub-beam
-// rays): the last packet's idle lanes must neither cast nor count. Against the hits worked out
-// from the ray geometry (a flat seabed 10 m down, the tilted sonar 3 m above it).
+// rays, and 8, less than one packet): the last packet's idle lanes must not count as rays.
+// Against the hits worked out from the ray geometry (a flat seabed 10 m down, the tilted sonar
+// 3 m above it).
 TEST(Renderer, PartialPacketsCastExactlyTheirRays) {
   const Scene scene = testScene(false);
   const RayScene rays(scene);
-  for (const auto& [elevation, subbeam] : {std::pair{20, 1}, std::pair{10, 3}}) {
+  for (const auto& [elevation, subbeam] : {std::pair{20, 1}, std::pair{10, 3}, std::pair{8, 1}}) {
     SonarConfig c;
     c.elevation_rays = elevation;
     c.subbeam_rays = subbeam;
@@ -366,8 +367,8 @@ TEST(Renderer, PartialPacketsCastExactlyTheirRays) {
     EXPECT_EQ(r.castOnly(down), c.raysPerFrame()) << elevation << " x " << subbeam;  // every ray, once
     EXPECT_GE(hits, expected) << elevation << " x " << subbeam;
     EXPECT_LE(hits, expected + borderline) << elevation << " x " << subbeam;
-    EXPECT_LT(borderline, expected / 50);
-    // And the full frame forms from the same rays: both sizes render, thread count aside.
+    EXPECT_LT(borderline, expected / 50) << elevation << " x " << subbeam;
+    // And the frame formed from them is the same for any thread count and shows the seabed.
     SonarFrame one, two;
     {
       tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
