@@ -175,9 +175,6 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const size_t base = size_t(beam) * rays_per_beam_;
   RTCRayHit16 rh;
   alignas(64) int valid[kPacket];
-  float* dx = rh.ray.dir_x;
-  float* dy = rh.ray.dir_y;
-  float* dz = rh.ray.dir_z;
   // The packet's constant fields, set once. Embree writes only tfar and the hit, and only on a
   // hit: tfar and the hit ids are reset for every packet with the directions, and the normal
   // is set here so a lane that missed holds a value (the vector path loads every lane).
@@ -197,23 +194,23 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const float* __restrict szs = dir_z_.data() + base;
   for (int r0 = 0; r0 < rays_per_beam_; r0 += kPacket) {
     const int count = std::min(kPacket, rays_per_beam_ - r0);
-    if (count == kPacket) {  // a whole packet: the rotation on vectors
-      const Vec16 sx = load<Vec16>(sxs + r0), sy = load<Vec16>(sys + r0), sz = load<Vec16>(szs + r0);
-      store(dx, R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz);
-      store(dy, R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz);
-      store(dz, R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz);
+    // The packet's directions in the sonar frame (the last lanes of a partial packet repeat its
+    // first ray, masked off), rotated into the map frame on vectors.
+    Vec16 sx, sy, sz;
+    if (count == kPacket) {
+      sx = load<Vec16>(sxs + r0), sy = load<Vec16>(sys + r0), sz = load<Vec16>(szs + r0);
       std::fill_n(valid, kPacket, -1);
-    } else {  // the last lanes repeat the first ray, masked off
+    } else {
       for (int l = 0; l < kPacket; ++l) {
         const bool on = l < count;
         valid[l] = on ? -1 : 0;
         const int i = on ? r0 + l : r0;
-        const float sx = sxs[i], sy = sys[i], sz = szs[i];
-        dx[l] = R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz;
-        dy[l] = R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz;
-        dz[l] = R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz;
+        sx[l] = sxs[i], sy[l] = sys[i], sz[l] = szs[i];
       }
     }
+    store(rh.ray.dir_x, R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz);
+    store(rh.ray.dir_y, R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz);
+    store(rh.ray.dir_z, R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz);
     std::fill_n(rh.ray.tfar, kPacket, tfar);
     std::fill_n(rh.hit.geomID, kPacket, RTC_INVALID_GEOMETRY_ID);
     std::fill_n(rh.hit.instID[0], kPacket, RTC_INVALID_GEOMETRY_ID);
