@@ -75,6 +75,11 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
     render_s.push_back(seconds(t1, t2) / ctx.frames);
     stages.push_back(round);
   }
+  // The ratio is taken within each round, where the two were timed back to back: the host's
+  // speed drifts between rounds (by 20 % and more on shared machines), and a ratio of medians
+  // taken from different rounds would mix its phases.
+  std::vector<double> ratio;
+  for (size_t r = 0; r < render_s.size(); ++r) ratio.push_back(render_s[r] / cast_s[r]);
   const double cast = median(cast_s), full = median(render_s);
   // Where the frame's time goes, in the round whose frame time is the median.
   const size_t mid = size_t(std::find(render_s.begin(), render_s.end(), full) - render_s.begin());
@@ -85,7 +90,7 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   report["rays_per_frame"] = rays_per_frame;
   report["bare_raycast_fps"] = 1.0 / cast;
   report["render_fps"] = 1.0 / full;
-  report["render_to_raycast_time_ratio"] = full / cast;
+  report["render_to_raycast_time_ratio"] = median(ratio);
   report["mrays_per_s"] = rays_per_frame / cast * 1e-6;
   report["raycast_hits_checksum"] = sink;
 }
@@ -100,6 +105,7 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--frames", a->ctx.frames, "work items per round")->check(CLI::Range(1, 100000));
   cmd->add_option("--rounds", a->ctx.rounds, "rounds (the median is reported)")->check(CLI::Range(1, 100));
   cmd->callback([a] {
+    if (!a->json.empty()) checkDestination(a->json, "--json");
     nlohmann::json report = {{"scene", a->ctx.scene_path}};
     runRegisteredBenches(a->ctx, report);
     for (const auto& [key, value] : report.items())

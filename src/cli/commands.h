@@ -34,6 +34,11 @@ struct BenchRegistrar {
 };
 void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report);
 
+/// Throws Error naming `flag` and `path` unless the file `path` can be written: its folder
+/// exists, is a folder and is writable, and `path` is not a folder. Commands call it before
+/// any work, so a bad destination fails at once, not after minutes of computing.
+void checkDestination(const std::string& path, const std::string& flag);
+
 /// Parses "x,y,z,yaw_deg" (or with ",roll_deg,pitch_deg") into a pose; throws Error naming
 /// `flag` and the bad value.
 Pose3 parsePoseFlag(const std::string& text, const std::string& flag);

@@ -1,8 +1,12 @@
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <utility>
 #include <vector>
 
 #include "commands.h"
+#include "flsim/util/error.h"
 
 namespace flsim::cli {
 namespace {
@@ -36,6 +40,16 @@ void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report) {
   auto list = benches();
   std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [order, fn] : list) fn(ctx, report);
+}
+
+void checkDestination(const std::string& path, const std::string& flag) {
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(path).parent_path();
+  const fs::path folder = parent.empty() ? fs::path(".") : parent;
+  std::error_code ec;
+  require(fs::is_directory(folder, ec), flag + ": " + path + ": folder " + folder.string() + " does not exist");
+  require(!fs::is_directory(path, ec), flag + ": " + path + ": is a directory");
+  require(::access(folder.c_str(), W_OK) == 0, flag + ": " + path + ": folder " + folder.string() + " is not writable");
 }
 
 }  // namespace flsim::cli

@@ -26,15 +26,6 @@ struct TrajectoryArgs {
   uint64_t seed{1};
 };
 
-// Fails before anything is written when a destination's folder is missing or not a folder.
-void checkDestination(const std::string& path, const std::string& flag) {
-  const fs::path parent = fs::path(path).parent_path();
-  std::error_code ec;
-  require(parent.empty() || fs::is_directory(parent, ec),
-          flag + ": " + path + ": folder " + parent.string() + " does not exist");
-  require(!fs::is_directory(path, ec), flag + ": " + path + ": is a directory");
-}
-
 void runTrajectory(const TrajectoryArgs& a) {
   // Everything that can fail on input is checked before any output exists.
   trajectoryFormatFor(a.out);

@@ -29,6 +29,7 @@ void addValidateProjectionCommand(CLI::App& app) {
   cmd->add_option("--ranges", a->options.ranges, "targets along range")->check(CLI::Range(1, 100));
   cmd->add_option("--azimuths", a->options.azimuths, "targets across the fan")->check(CLI::Range(1, 100));
   cmd->callback([a] {
+    if (!a->json.empty()) checkDestination(a->json, "--json");
     const SonarConfig config = a->sonar.empty() ? SonarConfig{} : loadSonarConfig(a->sonar);
     const ProjectionValidation r = validateProjection(config, a->options);
     std::printf("%8s %8s %9s %9s %9s %9s %7s %6s\n", "R_m", "az_deg", "exp_u", "exp_v", "meas_u", "meas_v", "err_px",

@@ -263,4 +263,56 @@ TEST_F(Cli, RenderIntoExistingDirectoryKeepsOtherFiles) {
   EXPECT_TRUE(fs::is_regular_file(out / "fan.png"));
 }
 
+// `flsim bench` at its smallest: every section reports, and the figures agree with each other.
+TEST_F(Cli, BenchReportsEverySection) {
+  const fs::path json = dir_ / "bench.json";
+  const RunResult r = flsim("bench --frames 2 --rounds 1 --json " + quote(json.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json b = nlohmann::json::parse(readFile(json));
+  EXPECT_EQ(b.at("scene"), "scenes/plant.yaml");
+  EXPECT_EQ(b.at("rays_per_frame").get<double>(), 512.0 * 64.0);  // the Gemini 720i frame
+  EXPECT_GT(b.at("raycast_hits_checksum").get<double>(), 0.0);
+  const double cast_fps = b.at("bare_raycast_fps"), render_fps = b.at("render_fps");
+  const double ratio = b.at("render_to_raycast_time_ratio");
+  EXPECT_GT(render_fps, 0.0);
+  // The full frame casts the same rays and does more: slower than the bare cast.
+  EXPECT_GT(cast_fps, render_fps);
+  // One round: the ratio is that round's frame time over its cast time.
+  EXPECT_NEAR(ratio, cast_fps / render_fps, 1e-9 * ratio);
+  EXPECT_NEAR(b.at("mrays_per_s").get<double>(), cast_fps * 512 * 64 * 1e-6, 1e-9 * cast_fps);
+  const double stages = b.at("render_form_us").get<double>() + b.at("render_leak_us").get<double>() +
+                        b.at("render_gather_us").get<double>();
+  EXPECT_GT(stages, 0.0);
+  EXPECT_LE(stages, 1e6 / render_fps * 1.0001);  // the stages are parts of the frame
+  for (const char* key : {"dataset_images_per_s", "mission_realtime_factor", "pf_update_us"}) {
+    ASSERT_TRUE(b.contains(key)) << key;
+    EXPECT_GT(b.at(key).get<double>(), 0.0) << key;
+  }
+  // Every figure is on stdout too.
+  for (const auto& [key, value] : b.items()) EXPECT_NE(r.out.find(key), std::string::npos) << key;
+}
+
+// A destination that cannot be written fails before any work: nothing is measured or printed.
+TEST_F(Cli, BenchJsonIntoMissingFolderFailsAtOnce) {
+  const fs::path json = dir_ / "missing" / "bench.json";
+  const RunResult r = flsim("bench --frames 1 --rounds 1 --json " + quote(json.string()));
+  expectOneLineError(r, {"--json", json.string(), "does not exist"}, json);
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, BenchJsonThatIsAFolderFailsAtOnce) {
+  const RunResult r = flsim("bench --frames 1 --rounds 1 --json " + quote(dir_.string()));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, ValidateProjectionJsonIntoMissingFolderFailsAtOnce) {
+  const fs::path json = dir_ / "missing" / "validation.json";
+  const RunResult r = flsim("validate-projection --json " + quote(json.string()));
+  expectOneLineError(r, {"--json", json.string(), "does not exist"}, json);
+  EXPECT_EQ(r.out, "");
+}
+
 }  // namespace
