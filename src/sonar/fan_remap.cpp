@@ -79,12 +79,13 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       if (u < 0 || v < 0 || u >= width_ || v >= height_ || cell_[size_t(v) * width_ + u] < 0) continue;
       pairs.emplace_back(v * width_ + u, b * bins + k);
     }
-  splat_begin_.assign(n + 1, 0);
-  for (const auto& pc : pairs) ++splat_begin_[size_t(pc.first) + 1];
-  for (size_t p = 0; p < n; ++p) splat_begin_[p + 1] += splat_begin_[p];
-  splat_cells_.resize(pairs.size());
-  std::vector<int32_t> fill(splat_begin_.begin(), splat_begin_.end() - 1);
-  for (const auto& pc : pairs) splat_cells_[size_t(fill[size_t(pc.first)]++)] = pc.second;
+  // Cells whose centre falls in each pixel, as a compressed list (pixel p owns
+  // splat_cells[splat_begin[p] .. splat_begin[p + 1])), in cell order.
+  std::vector<int32_t> splat_begin(n + 1, 0), splat_cells(pairs.size());
+  for (const auto& pc : pairs) ++splat_begin[size_t(pc.first) + 1];
+  for (size_t p = 0; p < n; ++p) splat_begin[p + 1] += splat_begin[p];
+  std::vector<int32_t> fill(splat_begin.begin(), splat_begin.end() - 1);
+  for (const auto& pc : pairs) splat_cells[size_t(fill[size_t(pc.first)]++)] = pc.second;
 
   // Sector of every pixel: that of the beam bracketing its azimuth (clamped to the fan's
   // edges outside it). Along a row the azimuth falls monotonically with u, so each sector's
@@ -124,10 +125,11 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
           outside_.push_back({p, p + 1});
         continue;
       }
-      const int32_t* first = splat_cells_.data() + splat_begin_[q];
-      const int count = splat_begin_[q + 1] - splat_begin_[q];
+      const int32_t* first = splat_cells.data() + splat_begin[q];
+      const int count = splat_begin[q + 1] - splat_begin[q];
       if (count > kMaxContest) {
-        overflow_.push_back(p);
+        overflow_.insert(overflow_.end(), {p, nearest_[q], count});
+        overflow_.insert(overflow_.end(), first, first + count);
         continue;
       }
       const bool copy = count == 1 && *first == nearest_[q];  // its one cell is the answer either way
@@ -180,14 +182,17 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   // Pixels with more cells than that.
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
-  for (int32_t i = overflow_begin_[size_t(sector)]; i < overflow_begin_[size_t(sector) + 1]; ++i) {
-    const size_t p = size_t(overflow_[size_t(i)]);
-    int32_t best = nearest_[p];
+  const int32_t* r = overflow_.data() + overflow_begin_[size_t(sector)];
+  const int32_t* const end = overflow_.data() + overflow_begin_[size_t(sector) + 1];
+  while (r != end) {
+    const size_t p = size_t(r[0]);
+    int32_t best = r[1];
+    const int count = r[2];
     float best_strength = -1.0f;
-    for (int32_t j = splat_begin_[p]; j < splat_begin_[p + 1]; ++j)
-      contest(splat_cells_[size_t(j)], pid, strength, best, best_strength);
+    for (int j = 0; j < count; ++j) contest(r[3 + j], pid, strength, best, best_strength);
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
+    r += 3 + count;
   }
 }
 

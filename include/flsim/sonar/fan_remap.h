@@ -66,10 +66,6 @@ class FanRemap {
   };
   std::vector<Span> outside_;
   std::vector<int32_t> outside_begin_;
-  // Cells whose centre falls in each pixel, as a compressed list (pixel p owns
-  // splat_cells_[splat_begin_[p] .. splat_begin_[p + 1])), in cell order.
-  std::vector<int32_t> splat_begin_;
-  std::vector<int32_t> splat_cells_;
   // The display values: each sector's in-fan pixels in row order, as runs of consecutive
   // pixels (sector s owns runs [display_begin_[s], display_begin_[s + 1])). A run's pixels take
   // their corner cells and compact weights from display_cell_ / display_weights_ from `record`
@@ -87,7 +83,8 @@ class FanRemap {
   // pixels whose one cell is their nearest (the answer either way), so they are mere copies.
   // Sector s owns records [contest_begin_[K][s], contest_begin_[K][s + 1]) of each K, in row
   // order. Pixels with more than kMaxContest cells (near the apex, where a pixel spans many
-  // beams) are listed in overflow_ and contested over their splat lists.
+  // beams) have records of their own in overflow_, {pixel, nearest cell, count, its cells in cell
+  // order}; sector s owns overflow_[overflow_begin_[s] .. overflow_begin_[s + 1]).
   static constexpr int kMaxContest = 4;
   std::array<std::vector<int32_t>, kMaxContest + 1> contests_;
   std::array<std::vector<int32_t>, kMaxContest + 1> contest_begin_;
