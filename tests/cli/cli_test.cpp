@@ -263,10 +263,12 @@ TEST_F(Cli, RenderIntoExistingDirectoryKeepsOtherFiles) {
   EXPECT_TRUE(fs::is_regular_file(out / "fan.png"));
 }
 
-// `flsim bench` at its smallest: every section reports, and the figures agree with each other.
+// `flsim bench` small: every section reports, and the figures agree with each other. (20 frames,
+// so a stall of the host during the few milliseconds of casting cannot make the cast look slower
+// than the frame.)
 TEST_F(Cli, BenchReportsEverySection) {
   const fs::path json = dir_ / "bench.json";
-  const RunResult r = flsim("bench --frames 2 --rounds 1 --json " + quote(json.string()));
+  const RunResult r = flsim("bench --frames 20 --rounds 1 --json " + quote(json.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json b = nlohmann::json::parse(readFile(json));
   EXPECT_EQ(b.at("scene"), "scenes/plant.yaml");
