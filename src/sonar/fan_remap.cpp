@@ -114,7 +114,19 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   for (auto& begin : contest_begin_) begin.assign(size_t(sectors) + 1, 0);
   outside_begin_.assign(size_t(sectors) + 1, 0);
   overflow_begin_.assign(size_t(sectors) + 1, 0);
+  sector_beams_.assign(2 * size_t(sectors), 0);
   for (int s = 0; s < sectors; ++s) {
+    int beam_lo = beams, beam_hi = -1;
+    // The highest bin a record reads (and the beams it reads widen the sector's).
+    const auto reach = [&](int32_t nearest, const int32_t* cells, int count) {
+      int k = nearest % bins;
+      beam_lo = std::min(beam_lo, nearest / bins), beam_hi = std::max(beam_hi, nearest / bins);
+      for (int j = 0; j < count; ++j) {
+        k = std::max(k, cells[j] % bins);
+        beam_lo = std::min(beam_lo, cells[j] / bins), beam_hi = std::max(beam_hi, cells[j] / bins);
+      }
+      return k;
+    };
     for (const int32_t p : by_sector[size_t(s)]) {
       const size_t q = size_t(p);
       if (cell_[q] < 0) {  // outside: extend the sector's last span or start one
@@ -127,20 +139,34 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       }
       const int32_t* first = splat_cells.data() + splat_begin[q];
       const int count = splat_begin[q + 1] - splat_begin[q];
+      const int32_t top = reach(nearest_[q], first, count);
       if (count > kMaxContest) {
-        overflow_.insert(overflow_.end(), {p, nearest_[q], count});
+        overflow_.insert(overflow_.end(), {p, nearest_[q], count, top});
         overflow_.insert(overflow_.end(), first, first + count);
         continue;
       }
       const bool copy = count == 1 && *first == nearest_[q];  // its one cell is the answer either way
-      std::vector<int32_t>& records = contests_[size_t(copy ? 0 : count)];
-      records.insert(records.end(), {p, nearest_[q]});
-      if (!copy) records.insert(records.end(), first, first + count);
+      const size_t K = copy ? 0 : size_t(count);
+      contests_[K].insert(contests_[K].end(), {p, nearest_[q]});
+      if (!copy) contests_[K].insert(contests_[K].end(), first, first + count);
+      reach_[K].push_back(top);
     }
     outside_begin_[size_t(s) + 1] = int32_t(outside_.size());
-    for (int k = 0; k <= kMaxContest; ++k)
-      contest_begin_[size_t(k)][size_t(s) + 1] = int32_t(contests_[size_t(k)].size() / size_t(2 + k));
+    // Each record's reach becomes the highest over it and the sector's records after it.
+    for (size_t k = 0; k <= size_t(kMaxContest); ++k) {
+      std::vector<int32_t>& r = reach_[k];
+      const int32_t begin = contest_begin_[k][size_t(s)];
+      contest_begin_[k][size_t(s) + 1] = int32_t(r.size());
+      for (int32_t i = int32_t(r.size()) - 2; i >= begin; --i) r[size_t(i)] = std::max(r[size_t(i)], r[size_t(i) + 1]);
+    }
+    std::vector<size_t> heads;
+    for (size_t i = size_t(overflow_begin_[size_t(s)]); i < overflow_.size(); i += 4 + size_t(overflow_[i + 2]))
+      heads.push_back(i);
+    for (size_t h = heads.size(); h-- > 1;)
+      overflow_[heads[h - 1] + 3] = std::max(overflow_[heads[h - 1] + 3], overflow_[heads[h] + 3]);
     overflow_begin_[size_t(s) + 1] = int32_t(overflow_.size());
+    sector_beams_[2 * size_t(s)] = beam_lo <= beam_hi ? beam_lo : 0;
+    sector_beams_[2 * size_t(s) + 1] = beam_lo <= beam_hi ? beam_hi : -1;
   }
 
   // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
@@ -174,26 +200,39 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     std::fill(f.fan_range.begin() + span.begin, f.fan_range.begin() + span.end, 0.0f);
   }
   display(f, sector);
-  settle<0>(f, sector);
-  settle<1>(f, sector);
-  settle<2>(f, sector);
-  settle<3>(f, sector);
-  settle<4>(f, sector);
+  const int empty_below = emptyBelow(f, sector);
+  settle<0>(f, sector, empty_below);
+  settle<1>(f, sector, empty_below);
+  settle<2>(f, sector, empty_below);
+  settle<3>(f, sector, empty_below);
+  settle<4>(f, sector, empty_below);
   // Pixels with more cells than that.
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const int32_t* r = overflow_.data() + overflow_begin_[size_t(sector)];
   const int32_t* const end = overflow_.data() + overflow_begin_[size_t(sector) + 1];
-  while (r != end) {
+  for (; r != end && r[3] >= empty_below; r += 4 + r[2]) {
     const size_t p = size_t(r[0]);
     int32_t best = r[1];
     const int count = r[2];
     float best_strength = -1.0f;
-    for (int j = 0; j < count; ++j) contest(r[3 + j], pid, strength, best, best_strength);
+    for (int j = 0; j < count; ++j) contest(r[4 + j], pid, strength, best, best_strength);
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
-    r += 3 + count;
   }
+  for (; r != end; r += 4 + r[2]) {  // every cell empty
+    f.fan_instance[size_t(r[0])] = kNoEcho;
+    f.fan_range[size_t(r[0])] = 0.0f;
+  }
+}
+
+int FanRemap::emptyBelow(const SonarFrame& f, int sector) const {
+  const size_t beams = f.echo_lo.size();
+  if (beams != size_t(f.beams) || f.echo_hi.size() != beams) return 0;
+  int below = bins_;
+  for (int b = sector_beams_[2 * size_t(sector)]; b <= sector_beams_[2 * size_t(sector) + 1]; ++b)
+    below = std::min(below, f.echo_lo[size_t(b)] < f.echo_hi[size_t(b)] ? f.echo_lo[size_t(b)] : bins_);
+  return below;
 }
 
 void FanRemap::display(SonarFrame& f, int sector) const {
@@ -233,7 +272,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
 }
 
 template <int K>
-void FanRemap::settle(SonarFrame& f, int sector) const {
+void FanRemap::settle(SonarFrame& f, int sector, int empty_below) const {
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const float* __restrict prange = f.polar_range.data();
@@ -241,15 +280,25 @@ void FanRemap::settle(SonarFrame& f, int sector) const {
   float* __restrict frange = f.fan_range.data();
   constexpr int kStride = 2 + K;
   const std::vector<int32_t>& records = contests_[K];
-  const int32_t* __restrict r = records.data() + size_t(contest_begin_[K][size_t(sector)]) * kStride;
-  const int32_t* const end = records.data() + size_t(contest_begin_[K][size_t(sector) + 1]) * kStride;
-  for (; r != end; r += kStride) {
+  const int32_t first = contest_begin_[K][size_t(sector)], last = contest_begin_[K][size_t(sector) + 1];
+  // Records from `split` on read only empty cells.
+  const int32_t* reach = reach_[K].data();
+  const int32_t split =
+      int32_t(std::partition_point(reach + first, reach + last, [&](int32_t k) { return k >= empty_below; }) - reach);
+  const int32_t* __restrict r = records.data() + size_t(first) * kStride;
+  const int32_t* const mid = records.data() + size_t(split) * kStride;
+  const int32_t* const end = records.data() + size_t(last) * kStride;
+  for (; r != mid; r += kStride) {
     const int32_t p = r[0];
     int32_t best = r[1];
     float best_strength = -1.0f;
     for (int j = 0; j < K; ++j) contest(r[2 + j], pid, strength, best, best_strength);
     fid[p] = pid[best];
     frange[p] = prange[best];
+  }
+  for (; r != end; r += kStride) {
+    fid[r[0]] = kNoEcho;
+    frange[r[0]] = 0.0f;
   }
 }
 

@@ -247,12 +247,23 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   thread_local std::vector<float> echo_row, peak_row, range_row;
   thread_local std::vector<uint16_t> inst_row;
   thread_local std::vector<uint32_t> key_row;
+  // Only bins [dirty_lo, dirty_hi) of the rows were written by this thread's last beam: the rest
+  // is still 0.
+  thread_local int dirty_lo = 0, dirty_hi = 0;
   const size_t padded = size_t(bins_) + kPad;
-  echo_row.assign(padded, 0.0f);
-  peak_row.assign(padded, 0.0f);
-  range_row.assign(padded, 0.0f);
-  inst_row.assign(padded, uint16_t(0));
-  key_row.resize(padded);  // bins without a deposit keep stale keys: their echo is 0
+  if (echo_row.size() != padded) {
+    echo_row.assign(padded, 0.0f);
+    peak_row.assign(padded, 0.0f);
+    range_row.assign(padded, 0.0f);
+    inst_row.assign(padded, uint16_t(0));
+    key_row.resize(padded);  // bins without a deposit keep stale keys: their echo is 0
+  } else if (dirty_lo < dirty_hi) {
+    const size_t lo = size_t(dirty_lo), count = size_t(dirty_hi - dirty_lo);
+    std::fill_n(echo_row.begin() + lo, count, 0.0f);
+    std::fill_n(peak_row.begin() + lo, count, 0.0f);
+    std::fill_n(range_row.begin() + lo, count, 0.0f);
+    std::fill_n(inst_row.begin() + lo, count, uint16_t(0));
+  }
   float* __restrict echo = echo_row.data();
   float* __restrict peak = peak_row.data();
   uint16_t* __restrict inst = inst_row.data();
@@ -541,6 +552,11 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     for (int k = k_lo; k < k_hi; ++k)
       echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
   }
+  // The deposits wrote whole vectors from k_begin: up to 15 bins past k_hi (into the padding).
+  dirty_lo = k_lo;
+  dirty_hi = std::min(int(padded), k_hi + 15);
+  f.echo_lo[size_t(beam)] = k_lo;
+  f.echo_hi[size_t(beam)] = k_hi;
   std::copy_n(echo, bins_, &f.echo[row]);
   std::copy_n(inst, bins_, &f.polar_instance[row]);
   std::copy_n(range, bins_, &f.polar_range[row]);
@@ -582,10 +598,16 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   }
   // Beam by beam within blocks of kBlock bins (not the other way round), so the block's echo of
   // the sector's beams and their kernel neighbours stays in L1 while it is read 2K + 1 times.
+  // Where a row is known to be 0 (outside its beam's echo extent), adding it changes nothing:
+  // those loads and sums are skipped, which leaves every result bit for bit as it was (a sum of
+  // +0 terms is +0, and x + 0 = x - 0 = x). Below the seabed's first return most of a beam is
+  // empty water.
   struct Beam {
     int tap_begin, tap_end;  // its main-lobe taps in `taps`
+    int tap_lo, tap_hi;      // bins outside which all its taps' rows are 0
     const float* add;        // the row entering the window at this beam (or null)
     const float* sub;        // the row leaving it (or null)
+    int add_lo, add_hi, sub_lo, sub_hi;  // their echo extents
     uint32_t noise_stream;
   };
   struct Tap {
@@ -597,13 +619,23 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   taps.clear();
   beams.clear();
   for (int b = b0; b < b1; ++b) {
-    Beam beam{int(taps.size()), 0, nullptr, nullptr, 0};
+    Beam beam{int(taps.size()), 0, n, 0, nullptr, nullptr, 0, 0, 0, 0, 0};
     for (int d = -K; d <= K; ++d)
-      if (b + d >= 0 && b + d < B) taps.push_back({kernel_[size_t(d + K)], &f.echo[size_t(b + d) * n]});
+      if (b + d >= 0 && b + d < B && f.echo_lo[size_t(b + d)] < f.echo_hi[size_t(b + d)]) {
+        taps.push_back({kernel_[size_t(d + K)], &f.echo[size_t(b + d) * n]});
+        beam.tap_lo = std::min(beam.tap_lo, f.echo_lo[size_t(b + d)]);
+        beam.tap_hi = std::max(beam.tap_hi, f.echo_hi[size_t(b + d)]);
+      }
     beam.tap_end = int(taps.size());
     const bool slide = floor_on && b > b0;
-    if (slide && b + S < B) beam.add = &f.echo[size_t(b + S) * n];
-    if (slide && b - S - 1 >= 0) beam.sub = &f.echo[size_t(b - S - 1) * n];
+    if (slide && b + S < B) {
+      beam.add = &f.echo[size_t(b + S) * n];
+      beam.add_lo = f.echo_lo[size_t(b + S)], beam.add_hi = f.echo_hi[size_t(b + S)];
+    }
+    if (slide && b - S - 1 >= 0) {
+      beam.sub = &f.echo[size_t(b - S - 1) * n];
+      beam.sub_lo = f.echo_lo[size_t(b - S - 1)], beam.sub_hi = f.echo_hi[size_t(b - S - 1)];
+    }
     beam.noise_stream = uint32_t(hashKeys(seed ^ 0x6e6f697365ULL, frame_index, uint64_t(b)));
     beams.push_back(beam);
   }
@@ -618,17 +650,21 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
       // window slides from b - 1 to b), 16 bins to a vector and 32 at a time, so the sums stay
       // in registers across the taps.
       int i = i0;
+      const auto meets = [](int at, int lo, int hi) { return at < hi && at + 32 > lo; };
       for (; i + 32 <= i0 + m; i += 32) {
         Vec16 s0 = {}, s1 = {};
-        for (int j = beam.tap_begin; j < beam.tap_end; ++j) {
-          const Tap& tap = taps[size_t(j)];
-          s0 += tap.w * load<Vec16>(tap.row + i);
-          s1 += tap.w * load<Vec16>(tap.row + i + 16);
-        }
+        if (meets(i, beam.tap_lo, beam.tap_hi))
+          for (int j = beam.tap_begin; j < beam.tap_end; ++j) {
+            const Tap& tap = taps[size_t(j)];
+            s0 += tap.w * load<Vec16>(tap.row + i);
+            s1 += tap.w * load<Vec16>(tap.row + i + 16);
+          }
         if (floor_on) {
           Vec16 w0 = load<Vec16>(window + i), w1 = load<Vec16>(window + i + 16);
-          if (beam.add) w0 += load<Vec16>(beam.add + i), w1 += load<Vec16>(beam.add + i + 16);
-          if (beam.sub) w0 -= load<Vec16>(beam.sub + i), w1 -= load<Vec16>(beam.sub + i + 16);
+          if (beam.add && meets(i, beam.add_lo, beam.add_hi))
+            w0 += load<Vec16>(beam.add + i), w1 += load<Vec16>(beam.add + i + 16);
+          if (beam.sub && meets(i, beam.sub_lo, beam.sub_hi))
+            w0 -= load<Vec16>(beam.sub + i), w1 -= load<Vec16>(beam.sub + i + 16);
           store(window + i, w0);
           store(window + i + 16, w1);
           s0 += floor_w * w0;
@@ -688,6 +724,8 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   tbb::affinity_partitioner& affinity = f.affinity.get();
   const bool sidelobes = config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0;
   f.sector_sums.resize(size_t(remap_.sectors()) * bins_);
+  f.echo_lo.resize(size_t(B));
+  f.echo_hi.resize(size_t(B));
   const tbb::blocked_range<int> sectors(0, remap_.sectors(), 1);
   using Clock = std::chrono::steady_clock;
   Clock::time_point mark = times ? Clock::now() : Clock::time_point{};

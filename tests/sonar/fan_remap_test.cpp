@@ -16,6 +16,10 @@ namespace {
 struct Case {
   SonarConfig config;
   std::vector<int> sector_begin;
+  // The frame says which bins of each beam are empty (as the renderer does): beam b has echo
+  // only in bins [lo_b, hi_b), drawn at random (some beams have none), and no id or range
+  // outside them.
+  bool echo_extents = false;
 };
 
 // Fills the polar arrays with random values: ids 0 (no echo) in about a third of the cells.
@@ -43,6 +47,26 @@ void expectGatherMatchesDefinition(const Case& c) {
   SonarFrame f;
   f.resize(beams, bins, W, H);
   randomPolar(f, 7);
+  long empty_cells = 0;
+  if (c.echo_extents) {
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> bin(0, bins), none(0, 9);
+    f.echo_lo.assign(size_t(beams), 0);
+    f.echo_hi.assign(size_t(beams), 0);
+    for (int b = 0; b < beams; ++b) {
+      int lo = bin(rng), hi = bin(rng);
+      if (lo > hi) std::swap(lo, hi);
+      if (none(rng) == 0) lo = bins, hi = 0;
+      if (none(rng) < 3) hi = bins;  // echo to the end of the beam, as a seabed gives
+      f.echo_lo[size_t(b)] = lo, f.echo_hi[size_t(b)] = hi;
+      for (int k = 0; k < bins; ++k)
+        if (k < lo || k >= hi) {
+          const size_t i = size_t(b) * bins + size_t(k);
+          f.polar_instance[i] = 0, f.polar_range[i] = 0.0f;
+          ++empty_cells;
+        }
+    }
+  }
   std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));  // stale values every pixel must overwrite
   std::fill(f.fan_instance.begin(), f.fan_instance.end(), uint16_t(0xabcd));
   std::fill(f.fan_range.begin(), f.fan_range.end(), -7.0f);
@@ -99,6 +123,9 @@ void expectGatherMatchesDefinition(const Case& c) {
       ASSERT_EQ(f.fan_range[size_t(p)], f.polar_range[size_t(best)]) << u << "," << v;
     }
   EXPECT_EQ(size_t(inside), remap.coveredPixels());
+  if (c.echo_extents) {
+    EXPECT_GT(empty_cells, long(f.polar.size()) / 4);  // the case skips cells
+  }
   EXPECT_GT(contested, inside / 10);  // the case exercises pixels with several cells
 }
 
@@ -115,6 +142,21 @@ TEST(FanRemap, GatherMatchesItsDefinitionWithUnevenBeamsAndSectors) {
   c.config.max_range_m = 13.0;
   c.config.range_resolution_m = 0.05;  // 260 bins
   c.config.image_width_px = 301;       // odd, and finer than the beams at long range
+  c.config.image_height_px = 177;
+  c.sector_begin = {0, 1, 30, 31, 64, 97};
+  expectGatherMatchesDefinition(c);
+}
+
+TEST(FanRemap, GatherMatchesItsDefinitionWhereTheFrameMarksEmptyBins) {
+  Case c;
+  for (int s = 0; s <= 32; ++s) c.sector_begin.push_back(s * 16);
+  c.echo_extents = true;
+  expectGatherMatchesDefinition(c);
+  c.config.num_beams = 97;
+  c.config.bearing_spacing = BearingSpacing::kSine;
+  c.config.max_range_m = 13.0;
+  c.config.range_resolution_m = 0.05;
+  c.config.image_width_px = 301;
   c.config.image_height_px = 177;
   c.sector_begin = {0, 1, 30, 31, 64, 97};
   expectGatherMatchesDefinition(c);

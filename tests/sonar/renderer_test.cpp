@@ -217,6 +217,54 @@ TEST(Renderer, LinearCompressionEqualsItsGammaTable) {
   EXPECT_GT(levels, 200);
 }
 
+TEST(Renderer, AzimuthLeakageIsTheMainLobePlusTheSideLobeFloor) {
+  // Without noise and TVG, each polar cell is its own definition applied to the accumulated
+  // echo: a Gaussian main lobe over the neighbouring beams plus the side-lobe floor over
+  // +-sidelobe_beams. The renderer skips the bins it knows to be empty (f.echo_lo / echo_hi);
+  // the frame must be empty there, and equal to the definition everywhere.
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  SonarConfig c = quietConfig();
+  c.imaging.tvg = false;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f;
+  r.render(sonarPose(c), 1, 0, f);
+  const int B = f.beams, n = f.bins, S = c.imaging.sidelobe_beams;
+  const std::vector<double>& bearings = r.bearings();
+  const double sigma = c.imaging.azimuth_beamwidth_rad / 2.35482 / ((bearings.back() - bearings.front()) / (B - 1));
+  const int K = int(std::ceil(3.0 * sigma));
+  std::vector<double> kernel;
+  for (int d = -K; d <= K; ++d) kernel.push_back(std::exp(-0.5 * d * d / (sigma * sigma)));
+  const double total = std::accumulate(kernel.begin(), kernel.end(), 0.0);
+  for (double& w : kernel) w /= total;
+  const double floor_w = std::pow(10.0, c.imaging.sidelobe_db / 10.0) * kernel[size_t(K)];
+  ASSERT_EQ(f.echo_lo.size(), size_t(B));
+  long empty = 0;
+  for (int b = 0; b < B; ++b)
+    for (int k = 0; k < n; ++k)
+      if (k < f.echo_lo[size_t(b)] || k >= f.echo_hi[size_t(b)]) {
+        ASSERT_EQ(f.echo[f.polarIndex(b, k)], 0.0f) << b << "," << k;
+        ++empty;
+      }
+  EXPECT_GT(empty, long(B) * n / 3);  // the water column before the seabed's first return
+  const double max_echo = *std::max_element(f.echo.begin(), f.echo.end());
+  const int first_bin = int(std::ceil(c.min_range_m / c.range_resolution_m - 0.5));
+  long checked = 0;
+  for (int b = 0; b < B; ++b)
+    for (int k = first_bin; k < n; ++k) {
+      double main = 0.0, window = 0.0;
+      for (int d = -K; d <= K; ++d)
+        if (b + d >= 0 && b + d < B) main += kernel[size_t(d + K)] * f.echo[f.polarIndex(b + d, k)];
+      for (int d = -S; d <= S; ++d)
+        if (b + d >= 0 && b + d < B) window += f.echo[f.polarIndex(b + d, k)];
+      const double expected = main + floor_w * window;
+      // The floor's window is a running sum: it keeps rounding residue of the echo that left it.
+      ASSERT_NEAR(f.polar[f.polarIndex(b, k)], expected, 1e-4 * expected + 1e-5 * floor_w * max_echo) << b << "," << k;
+      checked += expected > 0.0;
+    }
+  EXPECT_GT(checked, long(B) * n / 4);
+}
+
 TEST(Renderer, IntensityFallsWithRangeWithoutTvg) {
   const Scene scene = testScene(false);
   const RayScene rays(scene);

@@ -38,7 +38,9 @@ class FanRemap {
   /// than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
   /// and together cover the image, so they can run in parallel. `f` must have been sized by
   /// SonarFrame::resize (its polar_u8 keeps the spare capacity the display's reads of a last
-  /// cell's neighbours reach into).
+  /// cell's neighbours reach into). Where `f` says which bins of each beam are empty
+  /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
+  /// sector's leading empty bins get 0 without their cells being read.
   void gather(SonarFrame& f, int sector) const;
 
   int width() const { return width_; }
@@ -85,15 +87,25 @@ class FanRemap {
   // order. Pixels with more than kMaxContest cells (near the apex, where a pixel spans many
   // beams) have records of their own in overflow_, {pixel, nearest cell, count, its cells in cell
   // order}; sector s owns overflow_[overflow_begin_[s] .. overflow_begin_[s + 1]).
+  // reach_[K][i] is the highest bin among the cells (and nearest cell) of record i of
+  // contests_[K] and of the records after it in its sector: it only falls along a sector's
+  // records (they run from far range to the apex), so the records that read only bins below a
+  // given one are a suffix, found by bisection. Overflow records carry theirs in the record.
+  // Every record of sector s reads cells of beams [sector_beams_[2s], sector_beams_[2s + 1]].
   static constexpr int kMaxContest = 4;
   std::array<std::vector<int32_t>, kMaxContest + 1> contests_;
   std::array<std::vector<int32_t>, kMaxContest + 1> contest_begin_;
-  std::vector<int32_t> overflow_;
+  std::array<std::vector<int32_t>, kMaxContest + 1> reach_;
+  std::vector<int32_t> overflow_;  // {pixel, nearest, count, reach, cells...}
   std::vector<int32_t> overflow_begin_;
+  std::vector<int32_t> sector_beams_;
+
+  /// Bins below this are empty in every beam sector `s` reads (0 if `f` does not say).
+  int emptyBelow(const SonarFrame& f, int sector) const;
 
   void display(SonarFrame& f, int sector) const;
   template <int K>
-  void settle(SonarFrame& f, int sector) const;
+  void settle(SonarFrame& f, int sector, int empty_below) const;
   // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.
   uint8_t blend(const uint8_t* __restrict polar_u8, int32_t c, uint32_t q) const {
     const int32_t wb = int32_t(q & kWeightMask), wk = int32_t((q >> kWeightBits) & kWeightMask);

@@ -46,6 +46,7 @@ struct SonarFrame {
   // Scratch (kept to avoid reallocation).
   std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
   std::vector<float> sector_sums;  // [sector][bin] echo summed over each sector's beams
+  std::vector<int32_t> echo_lo, echo_hi;  // [beam] echo is exactly 0 outside bins [lo, hi)
   FrameAffinity affinity;
 
   /// Bytes of zeroed spare capacity polar_u8 keeps past its last cell after resize(): the fan
