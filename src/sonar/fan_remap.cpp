@@ -1,6 +1,7 @@
 #include "flsim/sonar/fan_remap.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #if defined(__AVX512F__)
@@ -22,11 +23,16 @@ inline void contest(int32_t cell, const uint16_t* __restrict pid, const float* _
   best = take ? cell : best;
 }
 
+uint64_t nextId() {
+  static std::atomic<uint64_t> last{0};
+  return ++last;
+}
+
 }  // namespace
 
 FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bearings, int bins, double bin_m,
                    const std::vector<int>& sector_begin)
-    : width_(int(model.width)), height_(int(model.height)), bins_(bins) {
+    : id_(nextId()), width_(int(model.width)), height_(int(model.height)), bins_(bins) {
   const size_t n = size_t(width_) * height_;
   cell_.assign(n, -1);
   nearest_.assign(n, -1);
@@ -193,7 +199,9 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     throw Error("fan remap: the frame was sized for another sonar config");
   if (f.polar_u8.capacity() < f.polar_u8.size() + SonarFrame::kPolarU8Spare)
     throw Error("fan remap: the frame was not sized by SonarFrame::resize (no spare capacity)");
-  for (int32_t i = outside_begin_[size_t(sector)]; i < outside_begin_[size_t(sector) + 1]; ++i) {
+  const bool zero_already = id_ != 0 && f.fan_outside_zero_for == id_;
+  const int32_t spans_end = outside_begin_[size_t(sector) + (zero_already ? 0 : 1)];
+  for (int32_t i = outside_begin_[size_t(sector)]; i < spans_end; ++i) {
     const Span& span = outside_[size_t(i)];
     std::fill(f.fan.begin() + span.begin, f.fan.begin() + span.end, uint8_t(0));
     std::fill(f.fan_instance.begin() + span.begin, f.fan_instance.begin() + span.end, uint16_t(0));

@@ -768,6 +768,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
         for (int s = r.begin(); s != r.end(); ++s) remap_.gather(f, s);
       },
       affinity);
+  f.fan_outside_zero_for = remap_.id();
   lap(&StageTimes::gather_s);
 }
 
@@ -794,6 +795,7 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);
+  fan_outside_zero_for = 0;
 }
 
 }  // namespace flsim

@@ -147,6 +147,30 @@ TEST(FanRemap, GatherMatchesItsDefinitionWithUnevenBeamsAndSectors) {
   expectGatherMatchesDefinition(c);
 }
 
+TEST(FanRemap, PixelsOutsideAreWrittenUnlessTheFrameSaysTheyAreZeroForThisFan) {
+  const SonarConfig config;
+  const ProjectionModel model(config);
+  std::vector<int> sector_begin;
+  for (int s = 0; s <= 32; ++s) sector_begin.push_back(s * 16);
+  const FanRemap remap(model, config.bearings(), config.numRangeBins(), config.range_resolution_m, sector_begin);
+  const FanRemap same = remap;  // a copy is the same fan
+  const FanRemap other(model, config.bearings(), config.numRangeBins(), config.range_resolution_m, sector_begin);
+  EXPECT_EQ(same.id(), remap.id());
+  EXPECT_NE(other.id(), remap.id());
+  SonarFrame f;
+  f.resize(config.num_beams, config.numRangeBins(), config.image_width_px, config.image_height_px);
+  const auto staleOutside = [&](uint64_t zero_for) {
+    std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));
+    f.fan_outside_zero_for = zero_for;
+    for (int s = 0; s < remap.sectors(); ++s) remap.gather(f, s);
+    return std::count(f.fan.begin(), f.fan.end(), uint8_t(0xab));
+  };
+  const long outside = long(f.fan.size() - remap.coveredPixels());
+  EXPECT_EQ(staleOutside(0), 0);
+  EXPECT_EQ(staleOutside(other.id()), 0);
+  EXPECT_EQ(staleOutside(same.id()), outside);  // left alone, as the frame said
+}
+
 TEST(FanRemap, GatherMatchesItsDefinitionWhereTheFrameMarksEmptyBins) {
   Case c;
   for (int s = 0; s <= 32; ++s) c.sector_begin.push_back(s * 16);

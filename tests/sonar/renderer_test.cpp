@@ -179,6 +179,44 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   EXPECT_EQ(copy.fan_range, one.fan_range);
 }
 
+TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
+  // A render leaves the pixels outside its fan alone when the frame says they are 0 for that
+  // fan; a frame rendered with a wider fan holds echo there, which a narrower one must clear.
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  SonarConfig wide;
+  SonarConfig narrow;
+  narrow.horizontal_fov_rad = degToRad(90.0);
+  const SonarRenderer rw(rays, wide, scene.description.water, kDepth);
+  const SonarRenderer rn(rays, narrow, scene.description.water, kDepth);
+  SonarFrame reused, fresh;
+  rw.render(sonarPose(wide), 5, 1, reused);
+  rn.render(sonarPose(narrow), 5, 1, reused);
+  rn.render(sonarPose(narrow), 5, 1, fresh);
+  EXPECT_EQ(reused.fan, fresh.fan);
+  EXPECT_EQ(reused.fan_instance, fresh.fan_instance);
+  EXPECT_EQ(reused.fan_range, fresh.fan_range);
+  const ProjectionModel model(narrow);
+  long outside = 0;
+  for (int v = 0; v < fresh.height; ++v)
+    for (int u = 0; u < fresh.width; ++u) {
+      const Spherical p = pixelToPolar(model, Vector2(u + 0.5, v + 0.5));
+      if (inFan(model, p.range, p.azimuth)) continue;
+      const size_t i = size_t(v) * size_t(fresh.width) + size_t(u);
+      ASSERT_EQ(reused.fan[i], 0) << u << "," << v;
+      ASSERT_EQ(reused.fan_instance[i], 0) << u << "," << v;
+      ASSERT_EQ(reused.fan_range[i], 0.0f) << u << "," << v;
+      ++outside;
+    }
+  EXPECT_GT(outside, long(fresh.width) * fresh.height / 3);
+  // And back: the wide fan again, as from a fresh frame.
+  SonarFrame wide_fresh;
+  rw.render(sonarPose(wide), 5, 1, reused);
+  rw.render(sonarPose(wide), 5, 1, wide_fresh);
+  EXPECT_EQ(reused.fan, wide_fresh.fan);
+  EXPECT_EQ(reused.fan_instance, wide_fresh.fan_instance);
+}
+
 TEST(Renderer, StageTimesAddUpWithinTheFrameAndChangeNothing) {
   const Scene scene = testScene(true);
   const RayScene rays(scene);

@@ -38,17 +38,21 @@ class FanRemap {
   /// than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
   /// and together cover the image, so they can run in parallel. `f` must have been sized by
   /// SonarFrame::resize (its polar_u8 keeps the spare capacity the display's reads of a last
-  /// cell's neighbours reach into). Where `f` says which bins of each beam are empty
+  /// cell's neighbours reach into). Pixels outside the fan are written only if
+  /// f.fan_outside_zero_for is not id(). Where `f` says which bins of each beam are empty
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
   /// sector's leading empty bins get 0 without their cells being read.
   void gather(SonarFrame& f, int sector) const;
 
+  /// Identifies this fan's geometry: remaps built apart have different ids, copies share one.
+  uint64_t id() const { return id_; }
   int width() const { return width_; }
   int height() const { return height_; }
   /// Fan pixels inside the fan.
   size_t coveredPixels() const;
 
  private:
+  uint64_t id_{0};
   int width_{0}, height_{0}, bins_{0};
   std::vector<int32_t> cell_;     // index of cell (b0, k0), -1 outside the fan
   std::vector<int32_t> nearest_;  // index of the nearest cell, -1 outside
