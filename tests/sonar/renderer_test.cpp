@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "flsim/sonar/validate_projection.h"
@@ -60,11 +61,17 @@ double meanSeabedIntensity(const SonarFrame& f, double r0, double r1, double res
   return n ? sum / n : 0.0;
 }
 
-TEST(FastMath, Log2AccurateToTenThousandth) {
+TEST(FastMath, Log2AccurateToOneHundredThousandth) {
   double worst = 0.0;
   for (float x = 1e-20f; x < 1e20f; x *= 1.37f)
     worst = std::max(worst, std::abs(double(fastLog2(x)) - std::log2(double(x))));
-  EXPECT_LT(worst, 1e-4);
+  for (uint32_t bits = 0x3f800000U; bits < 0x40000000U; bits += 97) {  // densely over one octave
+    float x;
+    std::memcpy(&x, &bits, sizeof x);
+    worst = std::max(worst, std::abs(double(fastLog2(x)) - std::log2(double(x))));
+  }
+  EXPECT_LT(worst, 1e-5);
+  for (int k = -100; k <= 100; ++k) EXPECT_EQ(fastLog2(std::ldexp(1.0f, k)), float(k));
 }
 
 TEST(FastMath, ExponentialVariatesHaveUnitMeanAndVariance) {

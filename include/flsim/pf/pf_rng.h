@@ -49,8 +49,8 @@ inline float uniformFromBits(uint32_t bits) {
 }
 
 /// Two independent standard normal variates from 64 random bits, branch-free (it vectorises):
-/// Box-Muller with radius sqrt(-2 ln u1) (fastLog2, |error| < 1e-4 in log2 u1, so the radius
-/// is exact to ~1e-4 relative) and the angle drawn as a quarter-turn phi = (pi/2) u2 plus two
+/// Box-Muller with radius sqrt(-2 ln u1) (fastLog2, |error| < 1e-5 in log2 u1, so the radius
+/// is exact to ~1e-5 relative) and the angle drawn as a quarter-turn phi = (pi/2) u2 plus two
 /// independent sign bits, which makes the angle uniform on the full circle. The radius is
 /// bounded by sqrt(2 ln 2^25) = 5.9, i.e. the tails are cut at 5.9 sigma.
 inline void normalPairFromBits(uint32_t b0, uint32_t b1, float& n0, float& n1) {

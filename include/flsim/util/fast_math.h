@@ -1,6 +1,6 @@
 #pragma once
 // Small, inlinable math for per-bin and per-ray loops: a 32-bit integer hash (so counter-based
-// noise vectorises) and a log2 accurate to ~1e-4, which is plenty for 8-bit display values and
+// noise vectorises) and a log2 accurate to ~5e-6, which is plenty for 8-bit display values and
 // for exponential variates.
 #include <cstdint>
 #include <cstring>
@@ -17,7 +17,7 @@ inline uint32_t hash32(uint32_t x) {
   return x;
 }
 
-/// log2(x) for finite x > 0, |error| < 1e-4.
+/// log2(x) for finite x > 0, |error| < 1e-5; exact at powers of two.
 inline float fastLog2(float x) {
   uint32_t i;
   std::memcpy(&i, &x, sizeof i);
@@ -25,10 +25,12 @@ inline float fastLog2(float x) {
   i = (i & 0x007fffffU) | 0x3f800000U;  // mantissa in [1, 2)
   float m;
   std::memcpy(&m, &i, sizeof m);
-  // log2(m) = (2 / ln 2) atanh(t), t = (m - 1) / (m + 1) in [0, 1/3): odd series to t^7
-  // (truncation < 2e-5).
-  const float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
-  return e + 2.8853901f * t * (1.0f + t2 * (0.33333333f + t2 * (0.2f + t2 * 0.14285714f)));
+  // log2(1 + u), u in [0, 1): the degree-6 Chebyshev interpolant, its constant term dropped so
+  // that log2(1) = 0 (|error| < 5e-6). Multiplies only: the atanh series this replaces needed a
+  // division, the costliest step of a per-bin loop.
+  const float u = m - 1.0f;
+  return e + u * (1.4424535f +
+                  u * (-0.717312753f + u * (0.454508483f + u * (-0.272697568f + u * (0.117613085f + u * -0.0245685354f)))));
 }
 
 /// Exponential(1) variate from 32 random bits: -ln(u), u in (0, 1).
