@@ -199,8 +199,8 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     throw Error("fan remap: the frame was sized for another sonar config");
   if (f.polar_u8.capacity() < f.polar_u8.size() + SonarFrame::kPolarU8Spare)
     throw Error("fan remap: the frame was not sized by SonarFrame::resize (no spare capacity)");
-  const bool zero_already = id_ != 0 && f.fan_outside_zero_for == id_;
-  const int32_t spans_end = outside_begin_[size_t(sector) + (zero_already ? 0 : 1)];
+  const bool knows_zeros = knowsZeros(f);
+  const int32_t spans_end = outside_begin_[size_t(sector) + (knows_zeros ? 0 : 1)];
   for (int32_t i = outside_begin_[size_t(sector)]; i < spans_end; ++i) {
     const Span& span = outside_[size_t(i)];
     std::fill(f.fan.begin() + span.begin, f.fan.begin() + span.end, uint8_t(0));
@@ -209,11 +209,11 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   }
   display(f, sector);
   const int empty_below = emptyBelow(f, sector);
-  settle<0>(f, sector, empty_below);
-  settle<1>(f, sector, empty_below);
-  settle<2>(f, sector, empty_below);
-  settle<3>(f, sector, empty_below);
-  settle<4>(f, sector, empty_below);
+  settle<0>(f, sector, empty_below, knows_zeros);
+  settle<1>(f, sector, empty_below, knows_zeros);
+  settle<2>(f, sector, empty_below, knows_zeros);
+  settle<3>(f, sector, empty_below, knows_zeros);
+  settle<4>(f, sector, empty_below, knows_zeros);
   // Pixels with more cells than that.
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
@@ -228,9 +228,24 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
   }
-  for (; r != end; r += 4 + r[2]) {  // every cell empty
+  // Every cell empty: 0, up to where the frame is known to be 0 already.
+  int32_t* zero_from = f.fan_zero_from.size() == size_t(sectors()) * kGroups
+                           ? &f.fan_zero_from[size_t(sector) * kGroups + kGroups - 1]
+                           : nullptr;
+  const int32_t split = int32_t(r - overflow_.data());
+  const int32_t* const zero_end = knows_zeros ? overflow_.data() + std::max(split, *zero_from) : end;
+  for (; r < zero_end; r += 4 + r[2]) {
     f.fan_instance[size_t(r[0])] = kNoEcho;
     f.fan_range[size_t(r[0])] = 0.0f;
+  }
+  if (zero_from) *zero_from = split;
+}
+
+void FanRemap::prepare(SonarFrame& f) const {
+  const size_t n = size_t(sectors()) * kGroups;
+  if (f.fan_zero_from.size() != n) {
+    f.fan_zero_for = 0;
+    f.fan_zero_from.assign(n, 0);
   }
 }
 
@@ -280,7 +295,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
 }
 
 template <int K>
-void FanRemap::settle(SonarFrame& f, int sector, int empty_below) const {
+void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const {
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const float* __restrict prange = f.polar_range.data();
@@ -304,10 +319,15 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below) const {
     fid[p] = pid[best];
     frange[p] = prange[best];
   }
-  for (; r != end; r += kStride) {
+  // 0, up to where the frame is known to be 0 already (from its last render with this fan).
+  int32_t* zero_from =
+      f.fan_zero_from.size() == size_t(sectors()) * kGroups ? &f.fan_zero_from[size_t(sector) * kGroups + K] : nullptr;
+  const int32_t* const zero_end = knows_zeros ? records.data() + size_t(std::max(split, *zero_from)) * kStride : end;
+  for (; r < zero_end; r += kStride) {
     fid[r[0]] = kNoEcho;
     frange[r[0]] = 0.0f;
   }
+  if (zero_from) *zero_from = split;
 }
 
 size_t FanRemap::coveredPixels() const {

@@ -762,13 +762,14 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       },
       affinity);
   lap(&StageTimes::leak_s);
+  remap_.prepare(f);
   tbb::parallel_for(
       sectors,
       [&](const tbb::blocked_range<int>& r) {
         for (int s = r.begin(); s != r.end(); ++s) remap_.gather(f, s);
       },
       affinity);
-  f.fan_outside_zero_for = remap_.id();
+  f.fan_zero_for = remap_.id();
   lap(&StageTimes::gather_s);
 }
 
@@ -795,7 +796,7 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.assign(nf, 0.0f);
-  fan_outside_zero_for = 0;
+  fan_zero_for = 0;
 }
 
 }  // namespace flsim

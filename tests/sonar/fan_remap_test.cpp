@@ -161,7 +161,8 @@ TEST(FanRemap, PixelsOutsideAreWrittenUnlessTheFrameSaysTheyAreZeroForThisFan) {
   f.resize(config.num_beams, config.numRangeBins(), config.image_width_px, config.image_height_px);
   const auto staleOutside = [&](uint64_t zero_for) {
     std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));
-    f.fan_outside_zero_for = zero_for;
+    remap.prepare(f);
+    f.fan_zero_for = zero_for;
     for (int s = 0; s < remap.sectors(); ++s) remap.gather(f, s);
     return std::count(f.fan.begin(), f.fan.end(), uint8_t(0xab));
   };

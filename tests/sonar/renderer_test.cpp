@@ -224,6 +224,42 @@ TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
   EXPECT_EQ(reused.fan_instance, wide_fresh.fan_instance);
 }
 
+TEST(Renderer, AReusedFrameEqualsAFreshOne) {
+  // A render skips what the frame's last render left known to be 0 (the empty water before the
+  // first echo differs from pose to pose): every output must still be what a fresh frame gets.
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  const SonarConfig c;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  const auto at = [&](double altitude, double yaw_deg) {
+    Pose3 vehicle;
+    vehicle.z = -kDepth + altitude;
+    vehicle.yaw = degToRad(yaw_deg);
+    return vehicle.toIsometry() * c.mountPose();
+  };
+  const std::vector<Isometry3> poses = {at(3.0, 0.0), at(8.0, 0.0), at(1.5, 20.0), at(8.0, 60.0), at(3.0, 0.0)};
+  SonarFrame reused;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    SonarFrame fresh;
+    r.render(poses[i], 9, i, reused);
+    r.render(poses[i], 9, i, fresh);
+    EXPECT_EQ(reused.polar, fresh.polar) << i;
+    EXPECT_EQ(reused.fan, fresh.fan) << i;
+    EXPECT_EQ(reused.fan_instance, fresh.fan_instance) << i;
+    EXPECT_EQ(reused.fan_range, fresh.fan_range) << i;
+  }
+  // The poses differ in where the water is empty, so the skips change from frame to frame.
+  SonarFrame high, low;
+  r.render(poses[1], 9, 1, high);
+  r.render(poses[2], 9, 2, low);
+  const auto emptyBins = [](const SonarFrame& f) {
+    long n = 0;
+    for (size_t b = 0; b < f.echo_lo.size(); ++b) n += std::min(f.echo_lo[b], f.bins);
+    return n;
+  };
+  EXPECT_GT(emptyBins(high), emptyBins(low) + long(c.num_beams) * 20);
+}
+
 TEST(Renderer, StageTimesAddUpWithinTheFrameAndChangeNothing) {
   const Scene scene = testScene(true);
   const RayScene rays(scene);

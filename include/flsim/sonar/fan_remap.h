@@ -39,10 +39,14 @@ class FanRemap {
   /// and together cover the image, so they can run in parallel. `f` must have been sized by
   /// SonarFrame::resize (its polar_u8 keeps the spare capacity the display's reads of a last
   /// cell's neighbours reach into). Pixels outside the fan are written only if
-  /// f.fan_outside_zero_for is not id(). Where `f` says which bins of each beam are empty
+  /// f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
   /// sector's leading empty bins get 0 without their cells being read.
   void gather(SonarFrame& f, int sector) const;
+
+  /// Readies `f` for a gather of every sector that leaves it knowing where it is 0 for this fan
+  /// (the caller then sets f.fan_zero_for = id()).
+  void prepare(SonarFrame& f) const;
 
   /// Identifies this fan's geometry: remaps built apart have different ids, copies share one.
   uint64_t id() const { return id_; }
@@ -108,8 +112,13 @@ class FanRemap {
   int emptyBelow(const SonarFrame& f, int sector) const;
 
   void display(SonarFrame& f, int sector) const;
+  static constexpr size_t kGroups = kMaxContest + 2;  // record groups a sector has: K = 0..4, overflow
+  /// Whether `f` knows where it is 0 for this fan.
+  bool knowsZeros(const SonarFrame& f) const {
+    return id_ != 0 && f.fan_zero_for == id_ && f.fan_zero_from.size() == size_t(sectors()) * kGroups;
+  }
   template <int K>
-  void settle(SonarFrame& f, int sector, int empty_below) const;
+  void settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const;
   // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.
   uint8_t blend(const uint8_t* __restrict polar_u8, int32_t c, uint32_t q) const {
     const int32_t wb = int32_t(q & kWeightMask), wk = int32_t((q >> kWeightBits) & kWeightMask);

@@ -42,11 +42,13 @@ struct SonarFrame {
   std::vector<uint16_t> fan_instance;
   std::vector<float> fan_range;      // [m]
   std::vector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
-  /// The FanRemap::id() of the fan whose outside pixels are known to be 0 in fan, fan_instance
-  /// and fan_range (0: not known). A render sets it, and the next one with the same fan then
-  /// leaves those pixels alone (they are 40% of the default image). Whatever else writes into
-  /// the fan arrays must set it to 0.
-  uint64_t fan_outside_zero_for{0};
+  /// The FanRemap::id() of the fan for which this frame knows where its fan arrays are 0 (0:
+  /// for none): the pixels outside the fan (40% of the default image), and in each sector the
+  /// ground-truth records from fan_zero_from on (the empty water before the first echo). A
+  /// render sets it, and the next with the same fan leaves those pixels alone. Whatever else
+  /// writes into fan, fan_instance or fan_range must set it to 0.
+  uint64_t fan_zero_for{0};
+  std::vector<int32_t> fan_zero_from;
 
   // Scratch (kept to avoid reallocation).
   std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
