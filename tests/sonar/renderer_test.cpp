@@ -244,6 +244,8 @@ TEST(Renderer, AReusedFrameEqualsAFreshOne) {
     r.render(poses[i], 9, i, reused);
     r.render(poses[i], 9, i, fresh);
     EXPECT_EQ(reused.polar, fresh.polar) << i;
+    EXPECT_EQ(reused.polar_instance, fresh.polar_instance) << i;
+    EXPECT_EQ(reused.polar_range, fresh.polar_range) << i;
     EXPECT_EQ(reused.fan, fresh.fan) << i;
     EXPECT_EQ(reused.fan_instance, fresh.fan_instance) << i;
     EXPECT_EQ(reused.fan_range, fresh.fan_range) << i;
