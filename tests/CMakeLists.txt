@@ -5,6 +5,7 @@ target_compile_options(geometry_test PRIVATE -Wno-uninitialized -Wno-maybe-unini
 flsim_test(util_test SOURCES util/yaml_reader_test.cpp util/staged_output_test.cpp util/npy_test.cpp
            DEPS flsim_util)
 flsim_test(scene_test SOURCES scene/mesh_test.cpp scene/scene_loader_test.cpp scene/ray_scene_test.cpp
+                             scene/seabed_texture_test.cpp
            DEPS flsim_scene)
 flsim_test(sonar_test SOURCES sonar/projection_test.cpp sonar/sonar_config_test.cpp sonar/renderer_test.cpp
            sonar/fan_remap_test.cpp

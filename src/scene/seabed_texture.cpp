@@ -2,6 +2,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "flsim/util/hash.h"
 
 namespace flsim {
@@ -9,7 +12,7 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
   const int n = kSize;
   const bool ripples = spec.ripple_wavelength_m > 0.0 && spec.ripple_slope > 0.0;
   if (spec.roughness <= 0.0 && !ripples) return;
-  slope_.assign(2 * size_t(n) * n, 0.0f);
+  std::vector<float> slope(2 * size_t(n) * n, 0.0f);  // row-major pairs, coded into tiles at the end
 
   if (spec.roughness > 0.0) {
     // Spectral synthesis: a random-phase, isotropic von Karman spectrum
@@ -41,8 +44,8 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
     const double scale = spec.roughness / std::sqrt(sum2 / double(n) / double(n));
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        slope_[2 * (size_t(j) * n + i)] = static_cast<float>(sx.at<double>(j, i) * scale);
-        slope_[2 * (size_t(j) * n + i) + 1] = static_cast<float>(sy.at<double>(j, i) * scale);
+        slope[2 * (size_t(j) * n + i)] = static_cast<float>(sx.at<double>(j, i) * scale);
+        slope[2 * (size_t(j) * n + i) + 1] = static_cast<float>(sy.at<double>(j, i) * scale);
       }
     noise_rms_ = spec.roughness;
   }
@@ -59,11 +62,22 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
           const double c = spec.ripple_slope * std::cos(kx * x * kCellM + ky * y * kCellM);
-          slope_[2 * (size_t(y) * n + x)] += static_cast<float>(c * kx / k);
-          slope_[2 * (size_t(y) * n + x) + 1] += static_cast<float>(c * ky / k);
+          slope[2 * (size_t(y) * n + x)] += static_cast<float>(c * kx / k);
+          slope[2 * (size_t(y) * n + x) + 1] += static_cast<float>(c * ky / k);
         }
     }
   }
+
+  float max_abs = 0.0f;
+  for (const float v : slope) max_abs = std::max(max_abs, std::abs(v));
+  if (!(max_abs > 0.0f)) return;
+  step_ = max_abs / 127.0f;
+  tiles_.assign(size_t(n / kTileX) * (n / kTileY), Tile{});
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      for (int c = 0; c < 2; ++c)
+        tiles_[tileOf(unsigned(x), unsigned(y))].v[slotOf(unsigned(x), unsigned(y)) + unsigned(c)] =
+            static_cast<Code>(std::lround(std::clamp(slope[2 * (size_t(y) * n + x) + c] / step_, -127.0f, 127.0f)));
 }
 
 }  // namespace flsim

@@ -22,20 +22,24 @@ class SeabedTexture {
   /// Slope (dh/dx, dh/dy) of the micro-relief at map position (x, y); bilinear, thread-safe.
   void slope(float x, float y, float& sx, float& sy) const {
     sx = sy = 0.0f;
-    if (!slope_.empty()) {
+    if (!tiles_.empty()) {
       const float fx = x * kInvCell, fy = y * kInvCell;
       const float flx = std::floor(fx), fly = std::floor(fy);
       const float ax = fx - flx, ay = fy - fly;
-      const int ix = static_cast<int>(static_cast<int64_t>(flx) & (kSize - 1));
-      const int iy = static_cast<int>(static_cast<int64_t>(fly) & (kSize - 1));
-      const int jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
-      const size_t a = size_t(iy) * kSize + ix, b = size_t(iy) * kSize + jx;
-      const size_t c = size_t(jy) * kSize + ix, d = size_t(jy) * kSize + jx;
-      const float* t = slope_.data();
-      sx = lerp2(t[2 * a], t[2 * b], t[2 * c], t[2 * d], ax, ay);
-      sy = lerp2(t[2 * a + 1], t[2 * b + 1], t[2 * c + 1], t[2 * d + 1], ax, ay);
+      const unsigned ix = static_cast<unsigned>(static_cast<int64_t>(flx) & (kSize - 1));
+      const unsigned iy = static_cast<unsigned>(static_cast<int64_t>(fly) & (kSize - 1));
+      const unsigned jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
+      const Code* a = at(ix, iy);
+      const Code* b = at(jx, iy);
+      const Code* c = at(ix, jy);
+      const Code* d = at(jx, jy);
+      sx = step_ * lerp2(a[0], b[0], c[0], d[0], ax, ay);
+      sy = step_ * lerp2(a[1], b[1], c[1], d[1], ax, ay);
     }
   }
+
+  /// The table's quantisation step of a slope component (a value is off by at most half of it).
+  float quantisationStep() const { return step_; }
 
   /// RMS magnitude of the noise slope (ripples excluded); equals SeabedSpec::roughness.
   double rmsSlope() const { return noise_rms_; }
@@ -47,8 +51,23 @@ class SeabedTexture {
     return top + (bot - top) * ay;
   }
 
-  // kSize x kSize (dh/dx, dh/dy) pairs, row-major (y rows): a lookup's two slopes share lines.
-  std::vector<float> slope_;
+  // The (dh/dx, dh/dy) pairs as 8-bit codes (slope = step_ x code), in tiles of 8 x 4 cells that
+  // are one cache line each, tiles row-major. A lookup's four cells share a line 21 times in 32,
+  // and the hits of neighbouring beams share tiles, so the part of the table a frame touches
+  // stays in L2. (Row-major float pairs: 8 MB, two lines a lookup; the lookups took a tenth of
+  // the frame's time, waiting on memory.) A code is off by at most half a step, 1/254 of the
+  // slopes' range.
+  using Code = int8_t;
+  static constexpr int kTileX = 8, kTileY = 4;
+  struct alignas(64) Tile {
+    Code v[2 * kTileX * kTileY];
+  };
+  // (x, y) in [0, kSize): unsigned, so the divisions are shifts.
+  static size_t tileOf(unsigned x, unsigned y) { return size_t(y / kTileY) * (kSize / kTileX) + size_t(x / kTileX); }
+  static unsigned slotOf(unsigned x, unsigned y) { return 2 * ((y % kTileY) * kTileX + x % kTileX); }
+  const Code* at(unsigned x, unsigned y) const { return &tiles_[tileOf(x, y)].v[slotOf(x, y)]; }
+  std::vector<Tile> tiles_;
+  float step_{0.0f};
   double noise_rms_{0.0};
 };
 
