@@ -229,9 +229,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     f.fan_range[p] = f.polar_range[size_t(best)];
   }
   // Every cell empty: 0, up to where the frame is known to be 0 already.
-  int32_t* zero_from = f.fan_zero_from.size() == size_t(sectors()) * kGroups
-                           ? &f.fan_zero_from[size_t(sector) * kGroups + kGroups - 1]
-                           : nullptr;
+  int32_t* zero_from = zeroFrom(f, sector, kGroups - 1);
   const int32_t split = int32_t(r - overflow_.data());
   const int32_t* const zero_end = knows_zeros ? overflow_.data() + std::max(split, *zero_from) : end;
   for (; r < zero_end; r += 4 + r[2]) {
@@ -320,8 +318,7 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
     frange[p] = prange[best];
   }
   // 0, up to where the frame is known to be 0 already (from its last render with this fan).
-  int32_t* zero_from =
-      f.fan_zero_from.size() == size_t(sectors()) * kGroups ? &f.fan_zero_from[size_t(sector) * kGroups + K] : nullptr;
+  int32_t* zero_from = zeroFrom(f, sector, K);
   const int32_t* const zero_end = knows_zeros ? records.data() + size_t(std::max(split, *zero_from)) * kStride : end;
   for (; r < zero_end; r += kStride) {
     fid[r[0]] = kNoEcho;

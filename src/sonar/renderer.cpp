@@ -603,12 +603,12 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   // +0 terms is +0, and x + 0 = x - 0 = x). Below the seabed's first return most of a beam is
   // empty water.
   struct Beam {
-    int tap_begin, tap_end;  // its main-lobe taps in `taps`
-    int tap_lo, tap_hi;      // bins outside which all its taps' rows are 0
-    const float* add;        // the row entering the window at this beam (or null)
-    const float* sub;        // the row leaving it (or null)
-    int add_lo, add_hi, sub_lo, sub_hi;  // their echo extents
-    uint32_t noise_stream;
+    int tap_begin = 0, tap_end = 0;  // its main-lobe taps in `taps`
+    int tap_lo = 0, tap_hi = 0;      // bins outside which all its taps' rows are 0
+    const float* add = nullptr;      // the row entering the window at this beam (or null)
+    const float* sub = nullptr;      // the row leaving it (or null)
+    int add_lo = 0, add_hi = 0, sub_lo = 0, sub_hi = 0;  // their echo extents
+    uint32_t noise_stream = 0;
   };
   struct Tap {
     float w;
@@ -619,7 +619,9 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   taps.clear();
   beams.clear();
   for (int b = b0; b < b1; ++b) {
-    Beam beam{int(taps.size()), 0, n, 0, nullptr, nullptr, 0, 0, 0, 0, 0};
+    Beam beam;
+    beam.tap_begin = int(taps.size());
+    beam.tap_lo = n;
     for (int d = -K; d <= K; ++d)
       if (b + d >= 0 && b + d < B && f.echo_lo[size_t(b + d)] < f.echo_hi[size_t(b + d)]) {
         taps.push_back({kernel_[size_t(d + K)], &f.echo[size_t(b + d) * n]});

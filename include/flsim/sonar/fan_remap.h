@@ -113,10 +113,14 @@ class FanRemap {
 
   void display(SonarFrame& f, int sector) const;
   static constexpr size_t kGroups = kMaxContest + 2;  // record groups a sector has: K = 0..4, overflow
-  /// Whether `f` knows where it is 0 for this fan.
-  bool knowsZeros(const SonarFrame& f) const {
-    return id_ != 0 && f.fan_zero_for == id_ && f.fan_zero_from.size() == size_t(sectors()) * kGroups;
+  /// Where `f` keeps the first record of `group` in `sector` from which it is 0 (null if `f`
+  /// was not prepared for this fan's sectors).
+  int32_t* zeroFrom(SonarFrame& f, int sector, size_t group) const {
+    return f.fan_zero_from.size() == size_t(sectors()) * kGroups ? &f.fan_zero_from[size_t(sector) * kGroups + group]
+                                                                 : nullptr;
   }
+  /// Whether `f` knows where it is 0 for this fan.
+  bool knowsZeros(SonarFrame& f) const { return id_ != 0 && f.fan_zero_for == id_ && zeroFrom(f, 0, 0); }
   template <int K>
   void settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const;
   // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.
