@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
@@ -257,39 +258,58 @@ int FanRemap::emptyBelow(const SonarFrame& f, int sector) const {
 }
 
 void FanRemap::display(SonarFrame& f, int sector) const {
+  const int32_t run_begin = display_begin_[size_t(sector)], run_end = display_begin_[size_t(sector) + 1];
+  if (run_begin == run_end) return;
   const uint8_t* __restrict pu8 = f.polar_u8.data();
   uint8_t* __restrict out = f.fan.data();
-  const int32_t* __restrict cells = display_cell_.data();
-  const uint32_t* __restrict weights = display_weights_.data();
-  for (int32_t i = display_begin_[size_t(sector)]; i < display_begin_[size_t(sector) + 1]; ++i) {
-    const Run run = display_runs_[size_t(i)];
-    const int32_t* c = cells + run.record;
-    const uint32_t* q = weights + run.record;
-    uint8_t* o = out + run.pixel;
-    int j = 0;
+  // The sector's pixels have their records back to back, run after run.
+  const int32_t first = display_runs_[size_t(run_begin)].record;
+  const int32_t* __restrict cells = display_cell_.data() + first;
+  const uint32_t* __restrict weights = display_weights_.data() + first;
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
-    // 16 pixels at a time: their corner cells and bin neighbours in two gathers of 32-bit words
-    // (a cell's byte and the next), then blend() in 32-bit lanes, and 16 bytes stored.
-    using Vec16i = int32_t __attribute__((vector_size(64)));
-    using Vec16b = uint8_t __attribute__((vector_size(16)));
-    const auto lerp = [](Vec16i pair, Vec16i w) {  // (a << 8) + (b - a) w
-      const Vec16i a = pair & 0xff, b = (pair >> 8) & 0xff;
-      return (a << 8) + (b - a) * w;
-    };
-    for (; j < run.count; j += 16) {
-      const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, run.count - j)) - 1U);
-      const Vec16i cv = Vec16i(_mm512_maskz_loadu_epi32(lanes, c + j));
-      const Vec16i qv = Vec16i(_mm512_maskz_loadu_epi32(lanes, q + j));
-      const Vec16i wb = qv & int32_t(kWeightMask), wk = (qv >> int32_t(kWeightBits)) & int32_t(kWeightMask);
-      const Vec16i dv = (qv & int32_t(kNextBeam)) != 0 ? cv + bins_ : cv;
-      const Vec16i top = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(cv), pu8, 1)), wk);
-      const Vec16i bot = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(dv), pu8, 1)), wk);
-      const Vec16i v = ((top << 8) + (bot - top) * wb + 32768) >> 16;
-      _mm_mask_storeu_epi8(o + j, lanes, __m128i(__builtin_convertvector(v, Vec16b)));
-    }
-#endif
-    for (; j < run.count; ++j) o[j] = blend(pu8, c[j], q[j]);
+  // All of the sector's values first, 16 pixels to a vector, into a row of their own; then each
+  // run's from that row into the image. A run is 8 pixels on average (a sector's share of an
+  // image row), so blending run by run left half of every vector empty, and a gather costs
+  // the same for an empty lane as for a full one: the gathers were most of this loop's time.
+  // Per vector: the corner cells and their bin neighbours in two gathers of 32-bit words (a
+  // cell's byte and the next), then blend() in 32-bit lanes.
+  const Run& last_run = display_runs_[size_t(run_end) - 1];
+  const int n = last_run.record + last_run.count - first;
+  thread_local std::vector<uint8_t> row;
+  if (row.size() < size_t(n) + 16) row.resize(size_t(n) + 16);
+  uint8_t* __restrict values = row.data();
+  using Vec16i = int32_t __attribute__((vector_size(64)));
+  using Vec16b = uint8_t __attribute__((vector_size(16)));
+  const auto lerp = [](Vec16i pair, Vec16i w) {  // (a << 8) + (b - a) w
+    const Vec16i a = pair & 0xff, b = (pair >> 8) & 0xff;
+    return (a << 8) + (b - a) * w;
+  };
+  for (int j = 0; j < n; j += 16) {
+    const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, n - j)) - 1U);
+    const Vec16i cv = Vec16i(_mm512_maskz_loadu_epi32(lanes, cells + j));
+    const Vec16i qv = Vec16i(_mm512_maskz_loadu_epi32(lanes, weights + j));
+    const Vec16i wb = qv & int32_t(kWeightMask), wk = (qv >> int32_t(kWeightBits)) & int32_t(kWeightMask);
+    const Vec16i dv = (qv & int32_t(kNextBeam)) != 0 ? cv + bins_ : cv;
+    const Vec16i top = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(cv), pu8, 1)), wk);
+    const Vec16i bot = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(dv), pu8, 1)), wk);
+    const Vec16i v = ((top << 8) + (bot - top) * wb + 32768) >> 16;
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(values + j), __m128i(__builtin_convertvector(v, Vec16b)));
   }
+  for (int32_t i = run_begin; i < run_end; ++i) {
+    const Run run = display_runs_[size_t(i)];
+    const uint8_t* from = values + (run.record - first);
+    for (int j = 0; j < run.count; j += 16) {
+      const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, run.count - j)) - 1U);
+      _mm_mask_storeu_epi8(out + run.pixel + j, lanes, _mm_maskz_loadu_epi8(lanes, from + j));
+    }
+  }
+#else
+  for (int32_t i = run_begin; i < run_end; ++i) {
+    const Run run = display_runs_[size_t(i)];
+    const int32_t r = run.record - first;
+    for (int j = 0; j < run.count; ++j) out[run.pixel + j] = blend(pu8, cells[r + j], weights[r + j]);
+  }
+#endif
 }
 
 template <int K>
