@@ -56,6 +56,7 @@ struct HitTable {
   std::vector<int32_t> ray_geom;   // [ray] geometry hit, -1 none
   std::vector<int32_t> ray, geom;  // [hit] its ray, and geometry
   std::vector<float> t, nx, ny, nz, dx, dy, dz, px, py, pz, sx, sy, nd, cos_i;
+  std::vector<float> weight, elx, ely, elz, azx, azy;  // the hit's ray's, from the ray table
   std::vector<int32_t> textured;  // -1 textured surface (seabed), 0 not
   std::vector<float> reflectivity, specular, inv_two_s2, lobe;
   std::vector<uint16_t> instance;
@@ -65,6 +66,7 @@ struct HitTable {
     for (auto* v : {&ray_t, &t,  &nx, &ny,    &nz,           &dx,       &dy,         &dz,   &px,     &py, &pz,
                     &sx,    &sy, &nd, &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy, &lo, &hi})
       v->resize(rays);
+    for (auto* v : {&weight, &elx, &ely, &elz, &azx, &azy}) v->resize(rays);
     for (auto* v : {&ray_geom, &ray, &geom, &textured}) v->resize(rays);
     instance.resize(rays);
     key.resize(rays);
@@ -328,6 +330,17 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     put(ht.px, _mm512_fmadd_ps(t, dxv, _mm512_set1_ps(o.x())));
     put(ht.py, _mm512_fmadd_ps(t, dyv, _mm512_set1_ps(o.y())));
     put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
+    // The rays' table entries, by hit: the shading then loads them as vectors (by ray, each was
+    // a gather, as costly for a lane off as on, and a beam's 20-odd hits fill one and a half).
+    const auto ray_field = [&](std::vector<float>& v, const std::vector<float>& table) {
+      put(v, _mm512_maskz_loadu_ps(lanes, table.data() + base + size_t(r0)));
+    };
+    ray_field(ht.weight, ray_weight_);
+    ray_field(ht.elx, el_x_);
+    ray_field(ht.ely, el_y_);
+    ray_field(ht.elz, el_z_);
+    ray_field(ht.azx, az_x_);
+    ray_field(ht.azy, az_y_);
     n_hits += __builtin_popcount(unsigned(in));
 #else
     for (int l = 0; l < count; ++l) {
@@ -344,6 +357,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       const float dx = rh.ray.dir_x[l], dy = rh.ray.dir_y[l], dz = rh.ray.dir_z[l];
       ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
       ht.px[j] = std::fma(t, dx, o.x()), ht.py[j] = std::fma(t, dy, o.y()), ht.pz[j] = std::fma(t, dz, o.z());
+      const size_t i = base + size_t(r0 + l);
+      ht.weight[j] = ray_weight_[i];
+      ht.elx[j] = el_x_[i], ht.ely[j] = el_y_[i], ht.elz[j] = el_z_[i];
+      ht.azx[j] = az_x_[i], ht.azy[j] = az_y_[i];
     }
 #endif
     // The surfaces' properties.
@@ -381,15 +398,14 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const float* __restrict refl = ht.reflectivity.data();
     const float* __restrict spec = ht.specular.data();
     const float* __restrict inv_two_s2 = ht.inv_two_s2.data();
-    const int32_t* __restrict rays = ht.ray.data();
     const int32_t* __restrict textured = ht.textured.data();
-    const float* __restrict weight = ray_weight_.data() + base;
+    const float* __restrict weight = ht.weight.data();
     const float* __restrict loss = loss_.data();
-    const float* __restrict elx = el_x_.data() + base;
-    const float* __restrict ely = el_y_.data() + base;
-    const float* __restrict elz = el_z_.data() + base;
-    const float* __restrict azx = az_x_.data() + base;
-    const float* __restrict azy = az_y_.data() + base;
+    const float* __restrict elx = ht.elx.data();
+    const float* __restrict ely = ht.ely.data();
+    const float* __restrict elz = ht.elz.data();
+    const float* __restrict azx = ht.azx.data();
+    const float* __restrict azy = ht.azy.data();
     // Unit normal (perturbed by the relief on the seabed) and its incidence on the ray.
     FLSIM_INDEPENDENT_ITERATIONS
     for (int j = 0; j < n; ++j) {
@@ -424,8 +440,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       FLSIM_INDEPENDENT_ITERATIONS
       for (int j = 0; j < n; ++j) {
         const float t = ts[j], nx = nxs[j], ny = nys[j], nz = nzs[j], nd = nds[j], cos_i = coss[j];
-        const int r = rays[j];
-        float e = refl[j] * weight[r];
+        float e = refl[j] * weight[j];
         if constexpr (decltype(incidence)::value) {
           float term = (1.0f - spec[j]) * cos_i;
           term += spec[j] * lobe[j];  // 0 without a lobe
@@ -437,9 +452,9 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
           // Edges of the ray's elevation extent on the local tangent plane: the rays at phi +-
           // dphi/2 meet the plane n.x = n.p at R (n.d) / (n.d'), d' = d cos(dphi/2) -+ e_phi
           // sin(dphi/2).
-          const float ne = nx * (R(0, 0) * elx[r] + R(0, 1) * ely[r] + R(0, 2) * elz[r]) +
-                           ny * (R(1, 0) * elx[r] + R(1, 1) * ely[r] + R(1, 2) * elz[r]) +
-                           nz * (R(2, 0) * elx[r] + R(2, 1) * ely[r] + R(2, 2) * elz[r]);
+          const float ne = nx * (R(0, 0) * elx[j] + R(0, 1) * ely[j] + R(0, 2) * elz[j]) +
+                           ny * (R(1, 0) * elx[j] + R(1, 1) * ely[j] + R(1, 2) * elz[j]) +
+                           nz * (R(2, 0) * elx[j] + R(2, 1) * ely[j] + R(2, 2) * elz[j]);
           const float a = nd * half_c - ne * half_s, b = nd * half_c + ne * half_s;
           const float ra = a * nd > 1e-9f ? t * nd / a : t + max_fp;
           const float rb = b * nd > 1e-9f ? t * nd / b : t + max_fp;
@@ -448,9 +463,9 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
           lo = std::max(std::min(ra, rb), t - cap);
           hi = std::min(std::max(ra, rb), t + cap);
           // Azimuth extent (small: one sub-beam), linearised.
-          const float na = nx * (R(0, 0) * azx[r] + R(0, 1) * azy[r]) + ny * (R(1, 0) * azx[r] + R(1, 1) * azy[r]) +
-                           nz * (R(2, 0) * azx[r] + R(2, 1) * azy[r]);
-          const float daz = 0.5f * t * dtheta * elz[r] * std::abs(na) / cos_i;
+          const float na = nx * (R(0, 0) * azx[j] + R(0, 1) * azy[j]) + ny * (R(1, 0) * azx[j] + R(1, 1) * azy[j]) +
+                           nz * (R(2, 0) * azx[j] + R(2, 1) * azy[j]);
+          const float daz = 0.5f * t * dtheta * elz[j] * std::abs(na) / cos_i;
           lo -= daz;
           hi += daz;
         }
