@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +25,14 @@ struct BenchArgs {
 
 double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
+}
+
+// FNV-1a over the bytes of an array, continuing from `h`.
+template <typename T>
+uint64_t digest(const std::vector<T>& v, uint64_t h) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+  for (size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ bytes[i]) * 1099511628211ULL;
+  return h;
 }
 
 double median(std::vector<double> v) {
@@ -93,6 +103,19 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   report["render_to_raycast_time_ratio"] = median(ratio);
   report["mrays_per_s"] = rays_per_frame / cast * 1e-6;
   report["raycast_hits_checksum"] = sink;
+  // What the frames hold: a digest of every output array of one frame at each pose (seed 1,
+  // frame index = pose), the same whatever --frames and --rounds. Equal digests mean equal bits:
+  // a change that should not alter the images can be checked to leave it alone.
+  uint64_t h = 1469598103934665603ULL;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    renderer.render(poses[i], 1, uint64_t(i), frame);
+    h = digest(frame.polar, h), h = digest(frame.polar_u8, h), h = digest(frame.polar_instance, h);
+    h = digest(frame.polar_range, h), h = digest(frame.fan, h), h = digest(frame.fan_instance, h);
+    h = digest(frame.fan_range, h);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  report["render_output_digest"] = hex;
 }
 const BenchRegistrar kRenderBench{10, renderBench};
 

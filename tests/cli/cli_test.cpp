@@ -292,6 +292,13 @@ TEST_F(Cli, BenchReportsEverySection) {
   }
   // Every figure is on stdout too.
   for (const auto& [key, value] : b.items()) EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  // The frames' digest depends on what is rendered, not on how long it is timed.
+  const std::string digest = b.at("render_output_digest");
+  EXPECT_EQ(digest.size(), 16u);
+  EXPECT_EQ(digest.find_first_not_of("0123456789abcdef"), std::string::npos) << digest;
+  const fs::path again = dir_ / "bench_again.json";
+  ASSERT_EQ(flsim("bench --frames 1 --rounds 1 --json " + quote(again.string())).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(readFile(again)).at("render_output_digest"), digest);
 }
 
 // A destination that cannot be written fails before any work: nothing is measured or printed.
