@@ -79,7 +79,8 @@ class FanRemap {
   // The display values: each sector's in-fan pixels in row order, as runs of consecutive
   // pixels (sector s owns runs [display_begin_[s], display_begin_[s + 1])). A run's pixels take
   // their corner cells and compact weights from display_cell_ / display_weights_ from `record`
-  // on; being contiguous, they are blended and stored in whole vectors.
+  // on, and a sector's runs have their records back to back: the sector's pixels are blended in
+  // whole vectors, then stored run by run.
   struct Run {
     int32_t pixel, count, record;
   };
