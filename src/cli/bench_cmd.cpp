@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -13,6 +12,7 @@
 #include "flsim/sonar/renderer.h"
 #include "flsim/sonar/sonar_config_yaml.h"
 #include "flsim/util/error.h"
+#include "flsim/util/hash.h"
 #include "flsim/util/staged_output.h"
 
 namespace flsim::cli {
@@ -30,9 +30,7 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 // FNV-1a over the bytes of an array, continuing from `h`.
 template <typename T>
 uint64_t digest(const std::vector<T>& v, uint64_t h) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
-  for (size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ bytes[i]) * 1099511628211ULL;
-  return h;
+  return fnv1a64(v.data(), v.size() * sizeof(T), h);
 }
 
 double median(std::vector<double> v) {
@@ -106,16 +104,14 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   // What the frames hold: a digest of every output array of one frame at each pose (seed 1,
   // frame index = pose), the same whatever --frames and --rounds. Equal digests mean equal bits:
   // a change that should not alter the images can be checked to leave it alone.
-  uint64_t h = 1469598103934665603ULL;
+  uint64_t h = kFnv1aBasis;
   for (size_t i = 0; i < poses.size(); ++i) {
     renderer.render(poses[i], 1, uint64_t(i), frame);
     h = digest(frame.polar, h), h = digest(frame.polar_u8, h), h = digest(frame.polar_instance, h);
     h = digest(frame.polar_range, h), h = digest(frame.fan, h), h = digest(frame.fan_instance, h);
     h = digest(frame.fan_range, h);
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  report["render_output_digest"] = hex;
+  report["render_output_digest"] = hex64(h);
 }
 const BenchRegistrar kRenderBench{10, renderBench};
 

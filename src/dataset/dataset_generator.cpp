@@ -58,12 +58,6 @@ constexpr const char* kStateDir = ".flsim-dataset";
 constexpr const char* kFormat = "flsim-dataset/1";
 const char* kSplitNames[kNumSplits] = {"train", "val", "test"};
 
-std::string hex64(uint64_t v) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
 double round3(double x) {
   return std::round(x * 1000.0) / 1000.0;
 }

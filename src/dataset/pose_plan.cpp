@@ -25,15 +25,6 @@ const char* discardReasonName(DiscardReason r) {
   return "?";
 }
 
-uint64_t fnv1a64(const std::string& text) {
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 Split splitOfHash(uint64_t hash, const SplitSpec& splits) {
   // 53 bits give a uniform double in [0, 1); the shares are cumulative in split order.
   const double u = double(mix64(hash) >> 11) * (1.0 / 9007199254740992.0);

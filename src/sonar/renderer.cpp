@@ -64,9 +64,9 @@ struct HitTable {
   std::vector<uint32_t> key;          // speckle key
   void resize(size_t rays) {
     for (auto* v : {&ray_t, &t,  &nx, &ny,    &nz,           &dx,       &dy,         &dz,   &px,     &py, &pz,
-                    &sx,    &sy, &nd, &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy, &lo, &hi})
+                    &sx,    &sy, &nd, &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy, &lo, &hi,
+                    &weight, &elx, &ely, &elz, &azx, &azy})
       v->resize(rays);
-    for (auto* v : {&weight, &elx, &ely, &elz, &azx, &azy}) v->resize(rays);
     for (auto* v : {&ray_geom, &ray, &geom, &textured}) v->resize(rays);
     instance.resize(rays);
     key.resize(rays);

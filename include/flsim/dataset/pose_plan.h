@@ -11,6 +11,7 @@
 
 #include "flsim/dataset/dataset_config.h"
 #include "flsim/scene/ray_scene.h"
+#include "flsim/util/hash.h"  // fnv1a64
 
 namespace flsim {
 
@@ -74,8 +75,6 @@ struct PosePlan {
   long none_rejected_visible{0};                            // candidates whose fan could contain an asset
 };
 
-/// 64-bit FNV-1a hash of a string (stable across platforms and runs).
-uint64_t fnv1a64(const std::string& text);
 /// The split of a hash: uniform u in (0, 1) against the cumulative split shares.
 Split splitOfHash(uint64_t hash, const SplitSpec& splits);
 /// The render seed of a pose: hash of (dataset seed, pose id).

@@ -2,7 +2,10 @@
 // Counter-based randomness. Every random number flsim draws inside a frame is a pure function
 // of (seed, key...), so results do not depend on the thread count or the order of work.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace flsim {
 
@@ -40,6 +43,25 @@ inline float normalFromHash(uint64_t h) {
   const float u1 = uniformFromHash(h);
   const float u2 = uniformFromHash(mix64(h));
   return std::sqrt(-2.0f * std::log(u1)) * std::cos(6.2831853f * u2);
+}
+
+/// 64-bit FNV-1a of `n` bytes, continuing from `h` (stable across platforms and runs): names and
+/// file contents to keys, and digests of arrays.
+constexpr uint64_t kFnv1aBasis = 0xcbf29ce484222325ULL;
+inline uint64_t fnv1a64(const void* data, size_t n, uint64_t h = kFnv1aBasis) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 0x100000001b3ULL;
+  return h;
+}
+inline uint64_t fnv1a64(const std::string& text) {
+  return fnv1a64(text.data(), text.size());
+}
+
+/// A 64-bit hash as 16 lowercase hex digits.
+inline std::string hex64(uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
 }
 
 }  // namespace flsim
