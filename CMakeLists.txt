@@ -63,8 +63,8 @@ endfunction()
 
 flsim_module(util
   SOURCES src/util/error.cpp src/util/staged_output.cpp src/util/npy.cpp src/util/image_io.cpp
-          src/util/yaml_reader.cpp
-  DEPS Eigen3::Eigen yaml-cpp ${OpenCV_LIBS})
+          src/util/yaml_reader.cpp src/util/stage_pipeline.cpp
+  DEPS Eigen3::Eigen yaml-cpp TBB::tbb ${OpenCV_LIBS})
 target_include_directories(flsim_util SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 flsim_module(geometry
   SOURCES src/geometry/pose.cpp

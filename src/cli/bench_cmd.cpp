@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +23,7 @@ namespace {
 struct BenchArgs {
   BenchContext ctx;
   std::string json;
+  std::vector<std::string> only;  // sections to run (all if empty)
 };
 
 double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -113,7 +116,7 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   }
   report["render_output_digest"] = hex64(h);
 }
-const BenchRegistrar kRenderBench{10, renderBench};
+const BenchRegistrar kRenderBench{10, "render", renderBench};
 
 void addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
@@ -123,10 +126,17 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--json", a->json, "write the figures to this JSON file");
   cmd->add_option("--frames", a->ctx.frames, "work items per round")->check(CLI::Range(1, 100000));
   cmd->add_option("--rounds", a->ctx.rounds, "rounds (the median is reported)")->check(CLI::Range(1, 100));
+  std::string names;
+  for (const std::string& name : registeredBenchNames()) names += (names.empty() ? "" : ", ") + name;
+  cmd->add_option("--only", a->only, "run only these sections (" + names + ")")->delimiter(',');
   cmd->callback([a] {
+    const std::vector<std::string> known = registeredBenchNames();
+    for (const std::string& name : a->only)
+      require(std::find(known.begin(), known.end(), name) != known.end(),
+              "--only: no bench section named '" + name + "'");
     if (!a->json.empty()) checkDestination(a->json, "--json");
     nlohmann::json report = {{"scene", a->ctx.scene_path}};
-    runRegisteredBenches(a->ctx, report);
+    runRegisteredBenches(a->ctx, report, a->only);
     for (const auto& [key, value] : report.items())
       if (value.is_number_float())
         std::printf("%-32s %.3f\n", key.c_str(), value.get<double>());

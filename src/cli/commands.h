@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 #include "flsim/geometry/pose.h"
 
@@ -30,9 +31,13 @@ struct BenchContext {
 };
 using BenchFn = void (*)(const BenchContext& ctx, nlohmann::json& report);
 struct BenchRegistrar {
-  BenchRegistrar(int order, BenchFn fn);
+  /// `name` selects the section with `flsim bench --only`.
+  BenchRegistrar(int order, const char* name, BenchFn fn);
 };
-void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report);
+/// The sections' names, in order.
+std::vector<std::string> registeredBenchNames();
+/// Runs the sections named in `only` (every section if it is empty), in order.
+void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report, const std::vector<std::string>& only);
 
 /// Throws Error naming `flag` and `path` unless the file `path` can be written: its folder
 /// exists, is a folder and is writable, and `path` is not a folder. Commands call it before

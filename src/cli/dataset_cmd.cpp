@@ -196,7 +196,7 @@ void datasetBench(const BenchContext& ctx, nlohmann::json& report) {
   report["dataset_png_opencv_zlib6_kib"] = double(zlib_bytes) / 1024.0;
   report["dataset_checksum"] = sink;
 }
-const BenchRegistrar kDatasetBench{30, datasetBench};
+const BenchRegistrar kDatasetBench{30, "dataset", datasetBench};
 
 }  // namespace
 }  // namespace flsim::cli

@@ -101,7 +101,7 @@ void pfBench(const BenchContext& ctx, nlohmann::json& report) {
   report["pf_projectobb_only_us"] = r.projectobb_only_us;
   report["pf_update_to_projectobb_ratio"] = r.update_us / r.projectobb_only_us;
 }
-const BenchRegistrar kPfBench{40, pfBench};
+const BenchRegistrar kPfBench{40, "pf", pfBench};
 
 // `flsim bench` mission section: a whole tracking run of the scene's mission1.yaml (if it has
 // one beside it), rendering included, against mission time.
@@ -125,7 +125,7 @@ void missionBench(const BenchContext& ctx, nlohmann::json& report) {
   report["mission_render_fps"] = double(m.frames_rendered) / m.render_time_s;
   report["mission_realtime_factor"] = m.mission_realtime_factor;
 }
-const BenchRegistrar kMissionBench{50, missionBench};
+const BenchRegistrar kMissionBench{50, "mission", missionBench};
 
 }  // namespace
 }  // namespace flsim::cli

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -16,8 +17,18 @@ std::vector<std::pair<int, AddCommandFn>>& commands() {
   static std::vector<std::pair<int, AddCommandFn>> list;
   return list;
 }
-std::vector<std::pair<int, BenchFn>>& benches() {
-  static std::vector<std::pair<int, BenchFn>> list;
+struct Bench {
+  int order;
+  std::string name;
+  BenchFn fn;
+};
+std::vector<Bench>& benches() {
+  static std::vector<Bench> list;
+  return list;
+}
+std::vector<Bench> sortedBenches() {
+  auto list = benches();
+  std::stable_sort(list.begin(), list.end(), [](const Bench& a, const Bench& b) { return a.order < b.order; });
   return list;
 }
 
@@ -26,8 +37,8 @@ std::vector<std::pair<int, BenchFn>>& benches() {
 CommandRegistrar::CommandRegistrar(int order, AddCommandFn add) {
   commands().emplace_back(order, add);
 }
-BenchRegistrar::BenchRegistrar(int order, BenchFn fn) {
-  benches().emplace_back(order, fn);
+BenchRegistrar::BenchRegistrar(int order, const char* name, BenchFn fn) {
+  benches().push_back({order, name, fn});
 }
 
 void addRegisteredCommands(CLI::App& app) {
@@ -36,10 +47,15 @@ void addRegisteredCommands(CLI::App& app) {
   for (const auto& [order, add] : list) add(app);
 }
 
-void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report) {
-  auto list = benches();
-  std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [order, fn] : list) fn(ctx, report);
+std::vector<std::string> registeredBenchNames() {
+  std::vector<std::string> names;
+  for (const Bench& b : sortedBenches()) names.push_back(b.name);
+  return names;
+}
+
+void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report, const std::vector<std::string>& only) {
+  for (const Bench& b : sortedBenches())
+    if (only.empty() || std::find(only.begin(), only.end(), b.name) != only.end()) b.fn(ctx, report);
 }
 
 void checkDestination(const std::string& path, const std::string& flag) {

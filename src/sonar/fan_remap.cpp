@@ -193,6 +193,26 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
     }
     display_begin_[size_t(s) + 1] = int32_t(display_runs_.size());
   }
+  // The beams each sector's gather reads: its ground-truth records' and its display corners'.
+  beams_read_.assign(2 * size_t(sectors), 0);
+  for (int s = 0; s < sectors; ++s) {
+    int lo = sector_beams_[2 * size_t(s)], hi = sector_beams_[2 * size_t(s) + 1];
+    if (lo > hi) lo = beams, hi = -1;
+    if (display_begin_[size_t(s)] < display_begin_[size_t(s) + 1]) {
+      const Run& last = display_runs_[size_t(display_begin_[size_t(s) + 1]) - 1];
+      for (int32_t i = display_runs_[size_t(display_begin_[size_t(s)])].record; i < last.record + last.count; ++i) {
+        const int b = display_cell_[size_t(i)] / bins;
+        lo = std::min(lo, b);
+        hi = std::max(hi, (display_weights_[size_t(i)] & kNextBeam) != 0 ? b + 1 : b);
+      }
+    }
+    beams_read_[2 * size_t(s)] = lo <= hi ? lo : 0;
+    beams_read_[2 * size_t(s) + 1] = lo <= hi ? hi : -1;
+  }
+}
+
+std::pair<int, int> FanRemap::beamsRead(int sector) const {
+  return {beams_read_[2 * size_t(sector)], beams_read_[2 * size_t(sector) + 1]};
 }
 
 void FanRemap::gather(SonarFrame& f, int sector) const {

@@ -2,10 +2,8 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
@@ -165,6 +163,23 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   sector_begin_.resize(size_t(sectors) + 1);
   for (int s = 0; s <= sectors; ++s) sector_begin_[size_t(s)] = int(long(s) * B / sectors);
   remap_ = FanRemap(projection_, bearings_, bins_, res, sector_begin_);
+
+  // The three stages of a frame over the sectors (form, leak, gather) and what each reads of the
+  // stage before: the leakage of a sector the echo (and sector sums) of the beams its kernel
+  // and side-lobe window reach, the gather the polar cells of the beams its pixels sample
+  // (those cells' instance and range come from the form stage, done before their leakage).
+  const auto sectorOf = [&](int beam) {
+    return int(std::upper_bound(sector_begin_.begin(), sector_begin_.end(), beam) - sector_begin_.begin()) - 1;
+  };
+  const int reach = std::max(int(kernel_.size() / 2), im.azimuth_leakage ? im.sidelobe_beams : 0);
+  std::vector<std::vector<std::pair<int, int>>> reads(2, std::vector<std::pair<int, int>>(size_t(sectors)));
+  for (int s = 0; s < sectors; ++s) {
+    reads[0][size_t(s)] = {sectorOf(std::max(0, sector_begin_[size_t(s)] - reach)),
+                           sectorOf(std::min(B - 1, sector_begin_[size_t(s) + 1] - 1 + reach))};
+    const auto [lo, hi] = remap_.beamsRead(s);
+    reads[1][size_t(s)] = lo <= hi ? std::pair<int, int>{sectorOf(lo), sectorOf(hi)} : std::pair<int, int>{0, -1};
+  }
+  pipeline_ = StagePipeline(sectors, std::move(reads));
 }
 
 template <typename PacketFn>
@@ -734,29 +749,20 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   const Eigen::Matrix3f R = X_MS.linear().cast<float>();
   const Eigen::Vector3f o = X_MS.translation().cast<float>();
 
-  // Every stage runs over the same sectors with the frame's affinity partitioner, so a sector's
-  // beams, their polar rows and its fan pixels are formed by the thread whose cache holds them
-  // (a stage reading another core's rows ran 1.4x slower). Only the side-lobe windows and the
-  // azimuth kernel reach into other sectors.
-  tbb::affinity_partitioner& affinity = f.affinity.get();
+  // The stages run without barriers (StagePipeline): each thread forms, leaks and gathers a
+  // block of sectors of its own, so a sector's beams, their polar rows and its fan pixels stay
+  // in one core's cache (a stage reading another core's rows ran 1.4x slower), and a sector
+  // goes on to its next stage as soon as the sectors it reads are through this one.
   const bool sidelobes = config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0;
   f.sector_sums.resize(size_t(remap_.sectors()) * bins_);
   f.echo_lo.resize(size_t(B));
   f.echo_hi.resize(size_t(B));
-  const tbb::blocked_range<int> sectors(0, remap_.sectors(), 1);
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point mark = times ? Clock::now() : Clock::time_point{};
-  const auto lap = [&](double StageTimes::*stage) {
-    if (!times) return;
-    const Clock::time_point now = Clock::now();
-    times->*stage += std::chrono::duration<double>(now - mark).count();
-    mark = now;
-  };
-  tbb::parallel_for(
-      sectors,
-      [&](const tbb::blocked_range<int>& r) {
-        for (int s = r.begin(); s != r.end(); ++s) {
-          const int b0 = sector_begin_[size_t(s)], b1 = sector_begin_[size_t(s) + 1];
+  remap_.prepare(f);
+  double seconds[3] = {0.0, 0.0, 0.0};
+  pipeline_.run(
+      [&](int stage, int s) {
+        const int b0 = sector_begin_[size_t(s)], b1 = sector_begin_[size_t(s) + 1];
+        if (stage == 0) {
           for (int b = b0; b < b1; ++b) formBeam(b, R, o, seed, frame_index, f);
           if (sidelobes) {  // the sector's echo summed over its beams, for the side-lobe windows
             float* __restrict sum = &f.sector_sums[size_t(s) * bins_];
@@ -766,28 +772,19 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
               for (int k = 0; k < bins_; ++k) sum[k] += src[k];
             }
           }
+        } else if (stage == 1) {
+          leakAndCompress(b0, b1, seed, frame_index, f);
+        } else {
+          remap_.gather(f, s);
         }
       },
-      affinity);
-  lap(&StageTimes::form_s);
-  tbb::parallel_for(
-      sectors,
-      [&](const tbb::blocked_range<int>& r) {
-        // Last formed first: its rows are the likeliest still in this core's cache.
-        for (int s = r.end() - 1; s >= r.begin(); --s)
-          leakAndCompress(sector_begin_[size_t(s)], sector_begin_[size_t(s) + 1], seed, frame_index, f);
-      },
-      affinity);
-  lap(&StageTimes::leak_s);
-  remap_.prepare(f);
-  tbb::parallel_for(
-      sectors,
-      [&](const tbb::blocked_range<int>& r) {
-        for (int s = r.begin(); s != r.end(); ++s) remap_.gather(f, s);
-      },
-      affinity);
+      times ? seconds : nullptr);
   f.fan_zero_for = remap_.id();
-  lap(&StageTimes::gather_s);
+  if (times) {
+    times->form_s += seconds[0];
+    times->leak_s += seconds[1];
+    times->gather_s += seconds[2];
+  }
 }
 
 void SonarRenderer::formFanIntensity(SonarFrame& f) const {

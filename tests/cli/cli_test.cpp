@@ -301,6 +301,20 @@ TEST_F(Cli, BenchReportsEverySection) {
   EXPECT_EQ(nlohmann::json::parse(readFile(again)).at("render_output_digest"), digest);
 }
 
+// --only runs the named sections and no others; an unknown name fails before any work.
+TEST_F(Cli, BenchOnlyRunsTheNamedSections) {
+  const fs::path json = dir_ / "bench.json";
+  const RunResult r = flsim("bench --only render,pf --frames 2 --rounds 1 --json " + quote(json.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json b = nlohmann::json::parse(readFile(json));
+  for (const char* key : {"render_fps", "render_output_digest", "pf_update_us"}) EXPECT_TRUE(b.contains(key)) << key;
+  for (const char* key : {"dataset_images_per_s", "mission_realtime_factor"}) EXPECT_FALSE(b.contains(key)) << key;
+  const fs::path bad_json = dir_ / "bad.json";
+  const RunResult bad = flsim("bench --only render,rendr --frames 1 --rounds 1 --json " + quote(bad_json.string()));
+  expectOneLineError(bad, {"--only", "rendr"}, bad_json);
+  EXPECT_EQ(bad.out, "");
+}
+
 // A destination that cannot be written fails before any work: nothing is measured or printed.
 TEST_F(Cli, BenchJsonIntoMissingFolderFailsAtOnce) {
   const fs::path json = dir_ / "missing" / "bench.json";

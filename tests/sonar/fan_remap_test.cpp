@@ -147,6 +147,52 @@ TEST(FanRemap, GatherMatchesItsDefinitionWithUnevenBeamsAndSectors) {
   expectGatherMatchesDefinition(c);
 }
 
+// The renderer gathers a sector as soon as the beams its pixels read are ready: beamsRead()
+// must name every beam a sector's gather reads. Changing every other beam's cells changes
+// nothing of the sector's pixels.
+void expectGatherReadsOnlyItsBeams(const SonarConfig& config, const std::vector<int>& sector_begin) {
+  const ProjectionModel model(config);
+  const int beams = config.num_beams, bins = config.numRangeBins();
+  const FanRemap remap(model, config.bearings(), bins, config.range_resolution_m, sector_begin);
+  SonarFrame f, g;
+  f.resize(beams, bins, config.image_width_px, config.image_height_px);
+  g.resize(beams, bins, config.image_width_px, config.image_height_px);
+  randomPolar(f, 3);
+  for (int s = 0; s < remap.sectors(); ++s) {
+    SCOPED_TRACE(s);
+    const auto [lo, hi] = remap.beamsRead(s);
+    // Some of its own beams (near the apex a pixel spans many beams, so it can read far more).
+    ASSERT_LE(lo, hi);
+    EXPECT_LT(lo, sector_begin[size_t(s) + 1]);
+    EXPECT_GE(hi, sector_begin[size_t(s)]);
+    randomPolar(g, 100 + uint32_t(s));
+    const size_t first = size_t(lo) * bins, last = size_t(hi + 1) * bins;
+    std::copy(f.polar.begin() + first, f.polar.begin() + last, g.polar.begin() + first);
+    std::copy(f.polar_u8.begin() + first, f.polar_u8.begin() + last, g.polar_u8.begin() + first);
+    std::copy(f.polar_instance.begin() + first, f.polar_instance.begin() + last, g.polar_instance.begin() + first);
+    std::copy(f.polar_range.begin() + first, f.polar_range.begin() + last, g.polar_range.begin() + first);
+    remap.gather(f, s);
+    remap.gather(g, s);
+    ASSERT_EQ(f.fan, g.fan);
+    ASSERT_EQ(f.fan_instance, g.fan_instance);
+    ASSERT_EQ(f.fan_range, g.fan_range);
+  }
+}
+
+TEST(FanRemap, ASectorsGatherReadsOnlyTheBeamsItNames) {
+  std::vector<int> sector_begin;
+  for (int s = 0; s <= 32; ++s) sector_begin.push_back(s * 16);
+  expectGatherReadsOnlyItsBeams(SonarConfig{}, sector_begin);
+  SonarConfig uneven;
+  uneven.num_beams = 97;
+  uneven.bearing_spacing = BearingSpacing::kSine;
+  uneven.max_range_m = 13.0;
+  uneven.range_resolution_m = 0.05;
+  uneven.image_width_px = 301;
+  uneven.image_height_px = 177;
+  expectGatherReadsOnlyItsBeams(uneven, {0, 1, 30, 31, 64, 97});
+}
+
 TEST(FanRemap, PixelsOutsideAreWrittenUnlessTheFrameSaysTheyAreZeroForThisFan) {
   const SonarConfig config;
   const ProjectionModel model(config);

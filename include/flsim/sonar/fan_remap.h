@@ -3,6 +3,7 @@
 // cell it samples and its bilinear weights, so forming the fan image is one gather per pixel.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "flsim/sonar/projection.h"
@@ -28,6 +29,8 @@ class FanRemap {
   void nearest(const T* polar, T* fan, int row_begin, int row_end) const;
 
   int sectors() const { return int(outside_begin_.size()) - 1; }
+  /// The beams [first, last] whose polar cells gather(f, sector) reads (first > last: none).
+  std::pair<int, int> beamsRead(int sector) const;
 
   /// Forms the three fan images of `f` (fan, fan_instance, fan_range) over one sector's pixels
   /// from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
@@ -108,6 +111,7 @@ class FanRemap {
   std::vector<int32_t> overflow_;  // {pixel, nearest, count, reach, cells...}
   std::vector<int32_t> overflow_begin_;
   std::vector<int32_t> sector_beams_;
+  std::vector<int32_t> beams_read_;  // [2s], [2s + 1]: beamsRead(s)
 
   /// Bins below this are empty in every beam sector `s` reads (0 if `f` does not say).
   int emptyBelow(const SonarFrame& f, int sector) const;

@@ -2,8 +2,9 @@
 // The Embree ray-cast FLS renderer. Construction precomputes everything that depends only on
 // the model (ray directions in S, elevation weights, loss and TVG tables, the azimuth kernel,
 // the fan remap); render() is then a pure function of (sonar pose, seed, frame index) writing
-// into caller-owned SonarFrame state. Work is split over beams with TBB; every random number
-// is a hash of its keys, so the output is bit-identical for any thread count.
+// into caller-owned SonarFrame state. Work is split over sectors of beams with TBB (see
+// StagePipeline); every random number is a hash of its keys, so the output is bit-identical
+// for any thread count.
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "flsim/sonar/projection.h"
 #include "flsim/sonar/sonar_config.h"
 #include "flsim/sonar/sonar_frame.h"
+#include "flsim/util/stage_pipeline.h"
 
 namespace flsim {
 
@@ -22,7 +24,9 @@ class SonarRenderer {
   /// frequency; `depth_m` the depth it is evaluated at.
   SonarRenderer(const RayScene& scene, const SonarConfig& config, const WaterSpec& water, double depth_m);
 
-  /// Wall time of each stage of render(), added to by every call given one [s].
+  /// Time of each stage of render(), added to by every call given one [s]. The stages overlap
+  /// (a sector starts its next stage when its inputs are ready): each is the time the threads
+  /// spent in it, averaged over the threads, so together they make up the frame.
   struct StageTimes {
     double form_s{0.0};    // casting, shading and echo deposit (and the sector sums)
     double leak_s{0.0};    // azimuth leakage, noise, TVG and compression
@@ -80,6 +84,7 @@ class SonarRenderer {
   std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
   std::vector<int> sector_begin_;      // first beam of each sector (and the beam count)
   FanRemap remap_;
+  StagePipeline pipeline_;  // the stages of render() over the sectors
 };
 
 }  // namespace flsim

@@ -3,10 +3,7 @@
 // rendering a stream of frames allocates nothing. Polar arrays are beam-major
 // ([beam][bin], beams in ascending bearing: starboard first); fan arrays are row-major
 // ([v][u], apex at the bottom centre, starboard on the right).
-#include <tbb/partitioner.h>
-
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace flsim {
@@ -17,20 +14,6 @@ constexpr uint16_t kSeabedInstance = 1;
 constexpr uint16_t assetInstance(size_t j) {
   return static_cast<uint16_t>(2 + j);
 }
-
-/// Which thread formed which part of the last frame (a TBB affinity partitioner), so the next
-/// frame's stages run where their data already is. A copy starts afresh.
-class FrameAffinity {
- public:
-  FrameAffinity() : partitioner_(std::make_unique<tbb::affinity_partitioner>()) {}
-  FrameAffinity(const FrameAffinity&) : FrameAffinity() {}
-  FrameAffinity& operator=(const FrameAffinity&) { return *this; }
-  ~FrameAffinity() = default;
-  tbb::affinity_partitioner& get() { return *partitioner_; }
-
- private:
-  std::unique_ptr<tbb::affinity_partitioner> partitioner_;
-};
 
 struct SonarFrame {
   int beams{0}, bins{0}, width{0}, height{0};
@@ -54,7 +37,6 @@ struct SonarFrame {
   std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
   std::vector<float> sector_sums;  // [sector][bin] echo summed over each sector's beams
   std::vector<int32_t> echo_lo, echo_hi;  // [beam] echo is exactly 0 outside bins [lo, hi)
-  FrameAffinity affinity;
 
   /// Bytes of zeroed spare capacity polar_u8 keeps past its last cell after resize(): the fan
   /// gather reads a cell with the bytes after it in one load.

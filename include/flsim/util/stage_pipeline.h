@@ -1,0 +1,49 @@
+#pragma once
+// Runs a fixed sequence of stages over a row of units (the renderer's azimuth sectors) on all
+// of the task arena's threads, without a barrier between stages: stage k of a unit starts as
+// soon as stage k - 1 is done for the units it reads (a window around it), so a thread that
+// finishes a stage early goes on instead of waiting for the slowest.
+//
+// Each thread owns a block of consecutive units and runs every stage of its block, so the data
+// a unit's stages pass on stays in one core's cache. Within its block a thread takes the units
+// in ascending order in even stages and in descending order in odd ones: each stage starts
+// where the last ended, on the rows most recently written, and the units at a block's edges,
+// which wait on the neighbouring block, come when that block has done them. A thread with
+// nothing left in its block takes the units its owner would reach last; a unit whose inputs
+// are not ready yet is passed over for the next one that is.
+//
+// Which thread runs which unit changes nothing but the timing: each (stage, unit) runs exactly
+// once, after the (stage - 1, unit) it reads.
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace flsim {
+
+class StagePipeline {
+ public:
+  /// `reads[k][u] = {lo, hi}`: stage k + 1 of unit u reads the results of stage k of units
+  /// [lo, hi] (empty if lo > hi). Every stage k + 1 must have one entry per unit.
+  StagePipeline(int units, std::vector<std::vector<std::pair<int, int>>> reads);
+  /// No units: run() does nothing.
+  StagePipeline() = default;
+
+  int units() const { return units_; }
+  int stages() const { return int(reads_.size()) + 1; }
+
+  /// Runs stage(k, unit) for every stage k and unit. `seconds`, if given, has one entry per
+  /// stage and gets each stage's time added to it: the time the threads spent in the stage
+  /// (running it or waiting for its inputs), averaged over the threads that took part.
+  /// If a stage throws, the other threads stop at their next unit and the exception is
+  /// rethrown here.
+  void run(const std::function<void(int stage, int unit)>& stage, double* seconds = nullptr) const;
+
+  /// As run(), on at most `threads` threads of the caller's task arena (for tests).
+  void run(const std::function<void(int stage, int unit)>& stage, int threads, double* seconds) const;
+
+ private:
+  int units_{0};
+  std::vector<std::vector<std::pair<int, int>>> reads_;
+};
+
+}  // namespace flsim

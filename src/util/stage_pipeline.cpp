@@ -1,0 +1,170 @@
+#include "flsim/util/stage_pipeline.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "flsim/util/error.h"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace flsim {
+namespace {
+
+// (stage, unit) states.
+constexpr uint8_t kFree = 0, kClaimed = 1, kDone = 2;
+
+void pause(int& spins) {
+  // Spin briefly (the input is usually a few microseconds away), then give the core to whoever
+  // else wants it: with more runnable threads than cores, the thread being waited on may be
+  // the one that needs it.
+  if (++spins < 64) {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  } else {
+    std::this_thread::yield();
+  }
+}
+
+}  // namespace
+
+StagePipeline::StagePipeline(int units, std::vector<std::vector<std::pair<int, int>>> reads)
+    : units_(units), reads_(std::move(reads)) {
+  if (units_ < 1) throw Error("stage pipeline: needs at least one unit");
+  for (const auto& stage : reads_) {
+    if (stage.size() != size_t(units_)) throw Error("stage pipeline: every stage needs the reads of every unit");
+    for (auto& [lo, hi] : stage)
+      if (lo <= hi && (lo < 0 || hi >= units_)) throw Error("stage pipeline: a unit reads outside the units");
+  }
+}
+
+void StagePipeline::run(const std::function<void(int, int)>& stage, double* seconds) const {
+  run(stage, tbb::this_task_arena::max_concurrency(), seconds);
+}
+
+void StagePipeline::run(const std::function<void(int, int)>& stage, int threads, double* seconds) const {
+  const int n = units_, K = stages();
+  if (n == 0) return;
+  const int T = std::max(1, std::min(threads, n));
+  // Value-initialised: every state kFree, every block unowned.
+  const std::unique_ptr<std::atomic<uint8_t>[]> state(new std::atomic<uint8_t>[size_t(K) * size_t(n)]());
+  const std::unique_ptr<std::atomic<bool>[]> owned(new std::atomic<bool>[size_t(T)]());
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  std::vector<double> spent(size_t(T) * size_t(K), 0.0);
+  std::vector<char> took_part(size_t(T), 0);
+
+  const auto ready = [&](int k, int u) {
+    if (k == 0) return true;
+    const auto [lo, hi] = reads_[size_t(k - 1)][size_t(u)];
+    for (int v = lo; v <= hi; ++v)
+      if (state[size_t(k - 1) * size_t(n) + size_t(v)].load(std::memory_order_acquire) != kDone) return false;
+    return true;
+  };
+
+  const auto work = [&](int) {
+    // The block of this arena slot if no other task has it (a task that runs after another on
+    // the same thread takes a free one).
+    const int slot = std::max(0, tbb::this_task_arena::current_thread_index()) % T;
+    int block = -1;
+    for (int i = 0; i < T && block < 0; ++i) {
+      const int b = (slot + i) % T;
+      bool expected = false;
+      if (owned[size_t(b)].compare_exchange_strong(expected, true)) block = b;
+    }
+    if (block < 0) return;
+    const auto blockBegin = [&](int b) { return int(long(b) * n / T); };
+    std::vector<int> order;
+    order.reserve(size_t(n));
+    using Clock = std::chrono::steady_clock;
+    for (int k = 0; k < K && !failed.load(std::memory_order_relaxed); ++k) {
+      // This block in the stage's direction, then the other blocks, nearest first, each from the
+      // end its owner comes to last.
+      const bool ascending = k % 2 == 0;
+      order.clear();
+      for (int d = 0; d < T; ++d) {
+        for (int side = 0; side < (d == 0 ? 1 : 2); ++side) {
+          const int b = side == 0 ? block + d : block - d;
+          if (b < 0 || b >= T) continue;
+          const int lo = blockBegin(b), hi = blockBegin(b + 1);
+          const bool up = (b == block) == ascending;
+          for (int i = 0; i < hi - lo; ++i) order.push_back(up ? lo + i : hi - 1 - i);
+        }
+      }
+      const Clock::time_point start = Clock::now();
+      size_t first_open = 0;  // order[0 .. first_open) are all claimed
+      int spins = 0;
+      for (;;) {
+        bool waiting = false, ran = false;
+        for (size_t i = first_open; i < order.size() && !ran; ++i) {
+          const int u = order[i];
+          std::atomic<uint8_t>& s = state[size_t(k) * size_t(n) + size_t(u)];
+          if (s.load(std::memory_order_relaxed) != kFree) {
+            if (i == first_open) ++first_open;
+            continue;
+          }
+          if (!ready(k, u)) {
+            waiting = true;
+            continue;
+          }
+          uint8_t expected = kFree;
+          if (!s.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
+            if (i == first_open) ++first_open;
+            continue;
+          }
+          try {
+            stage(k, u);
+            s.store(kDone, std::memory_order_release);
+          } catch (...) {  // the unit stays claimed: nothing that reads it runs
+            const std::lock_guard<std::mutex> lock(error_mutex);
+            if (!error) error = std::current_exception();
+            failed.store(true, std::memory_order_relaxed);
+          }
+          took_part[size_t(block)] = 1;
+          ran = true;
+          spins = 0;
+        }
+        if (failed.load(std::memory_order_relaxed) || (!ran && !waiting)) break;
+        if (!ran) pause(spins);
+      }
+      spent[size_t(block) * size_t(K) + size_t(k)] += std::chrono::duration<double>(Clock::now() - start).count();
+    }
+  };
+  if (T == 1) {
+    work(0);
+  } else {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, T, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int t = r.begin(); t != r.end(); ++t) work(t);
+        },
+        tbb::simple_partitioner());
+  }
+  if (error) std::rethrow_exception(error);
+  if (seconds) {
+    int taking_part = 0;
+    for (int t = 0; t < T; ++t) taking_part += took_part[size_t(t)];
+    for (int k = 0; k < K; ++k) {
+      double sum = 0.0;
+      for (int t = 0; t < T; ++t)
+        if (took_part[size_t(t)]) sum += spent[size_t(t) * size_t(K) + size_t(k)];
+      seconds[k] += taking_part > 0 ? sum / taking_part : 0.0;
+    }
+  }
+}
+
+}  // namespace flsim
