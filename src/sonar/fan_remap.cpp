@@ -15,12 +15,12 @@ namespace flsim {
 namespace {
 
 // One step of a pixel's ground-truth contest: `cell` wins if it has an echo (an instance) and is
-// stronger than the best so far. Selects, not branches: which cell wins is unpredictable.
-inline void contest(int32_t cell, const uint16_t* __restrict pid, const float* __restrict strength, int32_t& best,
-                    float& best_strength) {
-  const float s = pid[cell] != 0 ? strength[cell] : -1.0f;
-  const bool take = s > best_strength;
-  best_strength = take ? s : best_strength;
+// stronger than the best so far, which its contest key says in one load (see contestKey; start
+// from best_key 0). Selects, not branches: which cell wins is unpredictable.
+inline void contest(int32_t cell, const uint32_t* __restrict key, int32_t& best, uint32_t& best_key) {
+  const uint32_t k = key[cell];
+  const bool take = k > best_key;
+  best_key = take ? k : best_key;
   best = take ? cell : best;
 }
 
@@ -236,7 +236,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   settle<3>(f, sector, empty_below, knows_zeros);
   settle<4>(f, sector, empty_below, knows_zeros);
   // Pixels with more cells than that.
-  const float* __restrict strength = f.polar.data();
+  const uint32_t* __restrict key = f.polar_key.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const int32_t* r = overflow_.data() + overflow_begin_[size_t(sector)];
   const int32_t* const end = overflow_.data() + overflow_begin_[size_t(sector) + 1];
@@ -244,8 +244,8 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     const size_t p = size_t(r[0]);
     int32_t best = r[1];
     const int count = r[2];
-    float best_strength = -1.0f;
-    for (int j = 0; j < count; ++j) contest(r[4 + j], pid, strength, best, best_strength);
+    uint32_t best_key = 0;
+    for (int j = 0; j < count; ++j) contest(r[4 + j], key, best, best_key);
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
   }
@@ -334,7 +334,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
 
 template <int K>
 void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const {
-  const float* __restrict strength = f.polar.data();
+  const uint32_t* __restrict key = f.polar_key.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const float* __restrict prange = f.polar_range.data();
   uint16_t* __restrict fid = f.fan_instance.data();
@@ -352,8 +352,8 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
   for (; r != mid; r += kStride) {
     const int32_t p = r[0];
     int32_t best = r[1];
-    float best_strength = -1.0f;
-    for (int j = 0; j < K; ++j) contest(r[2 + j], pid, strength, best, best_strength);
+    uint32_t best_key = 0;
+    for (int j = 0; j < K; ++j) contest(r[2 + j], key, best, best_key);
     fid[p] = pid[best];
     frange[p] = prange[best];
   }

@@ -22,6 +22,11 @@ struct Case {
   bool echo_extents = false;
 };
 
+// The contest keys of the cells, as the renderer leaves them.
+void fillKeys(SonarFrame& f) {
+  for (size_t i = 0; i < f.polar.size(); ++i) f.polar_key[i] = contestKey(f.polar_instance[i], f.polar[i]);
+}
+
 // Fills the polar arrays with random values: ids 0 (no echo) in about a third of the cells.
 void randomPolar(SonarFrame& f, uint32_t seed) {
   std::mt19937 rng(seed);
@@ -34,6 +39,7 @@ void randomPolar(SonarFrame& f, uint32_t seed) {
     f.polar_instance[i] = uint16_t(v < 2 ? 0 : v);
     f.polar_range[i] = range(rng);
   }
+  fillKeys(f);
 }
 
 void expectGatherMatchesDefinition(const Case& c) {
@@ -67,6 +73,7 @@ void expectGatherMatchesDefinition(const Case& c) {
         }
     }
   }
+  fillKeys(f);
   std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));  // stale values every pixel must overwrite
   std::fill(f.fan_instance.begin(), f.fan_instance.end(), uint16_t(0xabcd));
   std::fill(f.fan_range.begin(), f.fan_range.end(), -7.0f);
@@ -129,6 +136,22 @@ void expectGatherMatchesDefinition(const Case& c) {
   EXPECT_GT(contested, inside / 10);  // the case exercises pixels with several cells
 }
 
+// The contest key orders cells as the definition does: any echo above none, then by strength,
+// equal strengths equal (so the first of them keeps the pixel).
+TEST(FanRemap, ContestKeysOrderCellsAsTheirStrengths) {
+  EXPECT_EQ(contestKey(kNoEcho, 5.0f), 0u);
+  EXPECT_GT(contestKey(kSeabedInstance, 0.0f), 0u);
+  EXPECT_EQ(contestKey(kSeabedInstance, 0.25f), contestKey(assetInstance(3), 0.25f));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> strength(0.0f, 1.0f);
+  std::uniform_real_distribution<double> exponent(-40.0, 30.0);
+  for (int i = 0; i < 100000; ++i) {
+    const float a = i % 2 ? strength(rng) : float(std::pow(10.0, exponent(rng)));
+    const float b = i % 3 ? strength(rng) : float(std::pow(10.0, exponent(rng)));
+    ASSERT_EQ(contestKey(1, a) > contestKey(2, b), a > b) << a << " " << b;
+  }
+}
+
 TEST(FanRemap, GatherMatchesItsDefinitionOnTheDefaultSonar) {
   Case c;
   for (int s = 0; s <= 32; ++s) c.sector_begin.push_back(s * 16);
@@ -171,6 +194,7 @@ void expectGatherReadsOnlyItsBeams(const SonarConfig& config, const std::vector<
     std::copy(f.polar_u8.begin() + first, f.polar_u8.begin() + last, g.polar_u8.begin() + first);
     std::copy(f.polar_instance.begin() + first, f.polar_instance.begin() + last, g.polar_instance.begin() + first);
     std::copy(f.polar_range.begin() + first, f.polar_range.begin() + last, g.polar_range.begin() + first);
+    std::copy(f.polar_key.begin() + first, f.polar_key.begin() + last, g.polar_key.begin() + first);
     remap.gather(f, s);
     remap.gather(g, s);
     ASSERT_EQ(f.fan, g.fan);

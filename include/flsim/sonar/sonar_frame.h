@@ -4,6 +4,7 @@
 // ([beam][bin], beams in ascending bearing: starboard first); fan arrays are row-major
 // ([v][u], apex at the bottom centre, starboard on the right).
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace flsim {
@@ -13,6 +14,15 @@ constexpr uint16_t kNoEcho = 0;
 constexpr uint16_t kSeabedInstance = 1;
 constexpr uint16_t assetInstance(size_t j) {
   return static_cast<uint16_t>(2 + j);
+}
+
+/// A polar cell's rank in the fan's ground-truth contest: 0 without an echo (`instance` 0), else
+/// the bits of its (non-negative) `strength` plus 1, which order as the strengths do. One load
+/// in place of two per contested cell.
+inline uint32_t contestKey(uint16_t instance, float strength) {
+  uint32_t bits;
+  std::memcpy(&bits, &strength, sizeof bits);
+  return instance != kNoEcho ? bits + 1U : 0U;
 }
 
 struct SonarFrame {
@@ -32,6 +42,9 @@ struct SonarFrame {
   /// writes into fan, fan_instance or fan_range must set it to 0.
   uint64_t fan_zero_for{0};
   std::vector<int32_t> fan_zero_from;
+
+  /// [beam][bin] contestKey() of each polar cell: what the fan's ground truth compares.
+  std::vector<uint32_t> polar_key;
 
   // Scratch (kept to avoid reallocation).
   std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
