@@ -39,7 +39,13 @@ void pause(int& spins) {
   }
 }
 
+std::atomic<bool> eager_schedule{false};
+
 }  // namespace
+
+void StagePipeline::setEagerScheduleForTesting(bool on) {
+  eager_schedule.store(on);
+}
 
 StagePipeline::StagePipeline(int units, std::vector<std::vector<std::pair<int, int>>> reads)
     : units_(units), reads_(std::move(reads)) {
@@ -144,6 +150,20 @@ void StagePipeline::run(const std::function<void(int, int)>& stage, int threads,
       spent[size_t(block) * size_t(K) + size_t(k)] += std::chrono::duration<double>(Clock::now() - start).count();
     }
   };
+  if (eager_schedule.load()) {
+    // Latest stage first: after every unit, the first ready unit of the highest stage that has
+    // one; stage 0 only when no later stage can go on.
+    for (;;) {
+      int next_k = -1, next_u = -1;
+      for (int k = K - 1; k >= 0 && next_k < 0; --k)
+        for (int u = 0; u < n && next_k < 0; ++u)
+          if (state[size_t(k) * size_t(n) + size_t(u)].load() == kFree && ready(k, u)) next_k = k, next_u = u;
+      if (next_k < 0) break;
+      stage(next_k, next_u);
+      state[size_t(next_k) * size_t(n) + size_t(next_u)].store(kDone);
+    }
+    return;
+  }
   if (T == 1) {
     work(0);
   } else {

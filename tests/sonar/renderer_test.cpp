@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -177,6 +178,47 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   EXPECT_EQ(one.polar, two.polar);
   EXPECT_EQ(one.fan, two.fan);
   EXPECT_EQ(one.fan_instance, two.fan_instance);
+  // More threads than cores too: the sectors' stages are shared out and taken over differently
+  // every time, and a reused frame is rendered over another pose's frame.
+  for (const int threads : {3, 5}) {
+    SCOPED_TRACE(threads);
+    tbb::task_arena arena(threads);
+    SonarFrame f;
+    Isometry3 elsewhere = sonarPose(c);
+    elsewhere.translation().x() += 3.0;
+    for (int round = 0; round < 4; ++round) {
+      arena.execute([&] {
+        r.render(elsewhere, 42, 7, f);
+        r.render(sonarPose(c), 42, 7, f);
+      });
+      ASSERT_EQ(f.polar, one.polar);
+      ASSERT_EQ(f.polar_u8, one.polar_u8);
+      ASSERT_EQ(f.polar_instance, one.polar_instance);
+      ASSERT_EQ(f.polar_range, one.polar_range);
+      ASSERT_EQ(f.polar_key, one.polar_key);
+      ASSERT_EQ(f.fan, one.fan);
+      ASSERT_EQ(f.fan_instance, one.fan_instance);
+      ASSERT_EQ(f.fan_range, one.fan_range);
+    }
+  }
+  // Each stage of a sector as soon as the sectors it declares it reads are through the stage
+  // before, over another pose's frame: a stage reading more than it declares would read stale
+  // rows, and the frame would differ.
+  {
+    SonarFrame eager;
+    Isometry3 elsewhere = sonarPose(c);
+    elsewhere.translation().x() += 3.0;
+    r.render(elsewhere, 42, 7, eager);
+    StagePipeline::setEagerScheduleForTesting(true);
+    r.render(sonarPose(c), 42, 7, eager);
+    StagePipeline::setEagerScheduleForTesting(false);
+    EXPECT_EQ(eager.polar, one.polar);
+    EXPECT_EQ(eager.polar_u8, one.polar_u8);
+    EXPECT_EQ(eager.polar_key, one.polar_key);
+    EXPECT_EQ(eager.fan, one.fan);
+    EXPECT_EQ(eager.fan_instance, one.fan_instance);
+    EXPECT_EQ(eager.fan_range, one.fan_range);
+  }
   SonarFrame other_seed;
   r.render(sonarPose(c), 43, 7, other_seed);
   EXPECT_NE(one.polar, other_seed.polar);

@@ -141,6 +141,17 @@ TEST(StagePipeline, AStageThatThrowsStopsTheRunAndReachesTheCaller) {
   EXPECT_FALSE(reader_ran.load());
 }
 
+TEST(StagePipeline, EagerScheduleRunsEachUnitAsSoonAsItsReadsAreDone) {
+  const StagePipeline pipeline(4, windows(4, {1, 0}));
+  std::vector<std::pair<int, int>> order;
+  StagePipeline::setEagerScheduleForTesting(true);
+  pipeline.run([&](int k, int u) { order.push_back({k, u}); }, 2, nullptr);
+  StagePipeline::setEagerScheduleForTesting(false);
+  const std::vector<std::pair<int, int>> expected = {{0, 0}, {0, 1}, {1, 0}, {2, 0}, {0, 2}, {1, 1}, {2, 1},
+                                                     {0, 3}, {1, 2}, {2, 2}, {1, 3}, {2, 3}};
+  EXPECT_EQ(order, expected);
+}
+
 TEST(StagePipeline, RejectsReadsThatDoNotFitTheUnits) {
   EXPECT_THROW(StagePipeline(0, {}), Error);
   EXPECT_THROW(StagePipeline(4, Reads{{{0, 0}, {0, 1}}}), Error);                  // 2 entries for 4 units

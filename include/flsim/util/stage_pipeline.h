@@ -41,6 +41,12 @@ class StagePipeline {
   /// As run(), on at most `threads` threads of the caller's task arena (for tests).
   void run(const std::function<void(int stage, int unit)>& stage, int threads, double* seconds) const;
 
+  /// For tests of what a pipeline's stages declare they read: while on, every run() works on
+  /// the calling thread alone and runs each (stage, unit) as soon as what it declares it reads
+  /// is done, the latest stage first. A stage that reads more than it declares then reads
+  /// inputs not yet written, deterministically, and its output differs from a normal run's.
+  static void setEagerScheduleForTesting(bool on);
+
  private:
   int units_{0};
   std::vector<std::vector<std::pair<int, int>>> reads_;
