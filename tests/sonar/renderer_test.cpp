@@ -161,6 +161,21 @@ TEST(Renderer, ShadowFallsBehindTheAsset) {
   EXPECT_GT(box, 3);
 }
 
+// Every output array of two frames is the same, bit for bit.
+::testing::AssertionResult sameFrame(const SonarFrame& a, const SonarFrame& b) {
+  const char* differs = a.polar != b.polar                     ? "polar"
+                        : a.polar_u8 != b.polar_u8             ? "polar_u8"
+                        : a.polar_instance != b.polar_instance ? "polar_instance"
+                        : a.polar_range != b.polar_range       ? "polar_range"
+                        : a.polar_key != b.polar_key           ? "polar_key"
+                        : a.fan != b.fan                       ? "fan"
+                        : a.fan_instance != b.fan_instance     ? "fan_instance"
+                        : a.fan_range != b.fan_range           ? "fan_range"
+                                                               : nullptr;
+  if (differs) return ::testing::AssertionFailure() << differs << " differs";
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Renderer, SameOutputForAnyThreadCount) {
   const Scene scene = testScene(true);
   const RayScene rays(scene);
@@ -175,57 +190,38 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
     r.render(sonarPose(c), 42, 7, two);
   }
-  EXPECT_EQ(one.polar, two.polar);
-  EXPECT_EQ(one.fan, two.fan);
-  EXPECT_EQ(one.fan_instance, two.fan_instance);
+  EXPECT_TRUE(sameFrame(one, two));
+  Isometry3 elsewhere = sonarPose(c);
+  elsewhere.translation().x() += 3.0;
   // More threads than cores too: the sectors' stages are shared out and taken over differently
   // every time, and a reused frame is rendered over another pose's frame.
   for (const int threads : {3, 5}) {
     SCOPED_TRACE(threads);
     tbb::task_arena arena(threads);
     SonarFrame f;
-    Isometry3 elsewhere = sonarPose(c);
-    elsewhere.translation().x() += 3.0;
     for (int round = 0; round < 4; ++round) {
       arena.execute([&] {
         r.render(elsewhere, 42, 7, f);
         r.render(sonarPose(c), 42, 7, f);
       });
-      ASSERT_EQ(f.polar, one.polar);
-      ASSERT_EQ(f.polar_u8, one.polar_u8);
-      ASSERT_EQ(f.polar_instance, one.polar_instance);
-      ASSERT_EQ(f.polar_range, one.polar_range);
-      ASSERT_EQ(f.polar_key, one.polar_key);
-      ASSERT_EQ(f.fan, one.fan);
-      ASSERT_EQ(f.fan_instance, one.fan_instance);
-      ASSERT_EQ(f.fan_range, one.fan_range);
+      ASSERT_TRUE(sameFrame(f, one)) << "round " << round;
     }
   }
   // Each stage of a sector as soon as the sectors it declares it reads are through the stage
   // before, over another pose's frame: a stage reading more than it declares would read stale
   // rows, and the frame would differ.
-  {
-    SonarFrame eager;
-    Isometry3 elsewhere = sonarPose(c);
-    elsewhere.translation().x() += 3.0;
-    r.render(elsewhere, 42, 7, eager);
-    StagePipeline::setEagerScheduleForTesting(true);
-    r.render(sonarPose(c), 42, 7, eager);
-    StagePipeline::setEagerScheduleForTesting(false);
-    EXPECT_EQ(eager.polar, one.polar);
-    EXPECT_EQ(eager.polar_u8, one.polar_u8);
-    EXPECT_EQ(eager.polar_key, one.polar_key);
-    EXPECT_EQ(eager.fan, one.fan);
-    EXPECT_EQ(eager.fan_instance, one.fan_instance);
-    EXPECT_EQ(eager.fan_range, one.fan_range);
-  }
+  SonarFrame eager;
+  r.render(elsewhere, 42, 7, eager);
+  StagePipeline::setEagerScheduleForTesting(true);
+  r.render(sonarPose(c), 42, 7, eager);
+  StagePipeline::setEagerScheduleForTesting(false);
+  EXPECT_TRUE(sameFrame(eager, one));
   SonarFrame other_seed;
   r.render(sonarPose(c), 43, 7, other_seed);
   EXPECT_NE(one.polar, other_seed.polar);
   SonarFrame copy = other_seed;  // a copy has no spare capacity past its arrays: sized afresh
   r.render(sonarPose(c), 42, 7, copy);
-  EXPECT_EQ(copy.fan, one.fan);
-  EXPECT_EQ(copy.fan_range, one.fan_range);
+  EXPECT_TRUE(sameFrame(copy, one));
 }
 
 TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
