@@ -82,7 +82,7 @@ void StagePipeline::run(const std::function<void(int, int)>& stage, int threads,
     return true;
   };
 
-  const auto work = [&](int) {
+  const auto work = [&] {
     // The block of this arena slot if no other task has it (a task that runs after another on
     // the same thread takes a free one).
     const int slot = std::max(0, tbb::this_task_arena::current_thread_index()) % T;
@@ -165,12 +165,12 @@ void StagePipeline::run(const std::function<void(int, int)>& stage, int threads,
     return;
   }
   if (T == 1) {
-    work(0);
+    work();
   } else {
     tbb::parallel_for(
         tbb::blocked_range<int>(0, T, 1),
         [&](const tbb::blocked_range<int>& r) {
-          for (int t = r.begin(); t != r.end(); ++t) work(t);
+          for (int t = r.begin(); t != r.end(); ++t) work();  // each task takes a block of its own
         },
         tbb::simple_partitioner());
   }
