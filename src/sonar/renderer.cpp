@@ -257,35 +257,37 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
 void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, uint64_t seed,
                              uint64_t frame_index, SonarFrame& f) const {
   const size_t row = size_t(beam) * bins_;
-  // The beam is formed in per-thread rows that stay in L1, padded so the deposit can work in
-  // whole vectors past the last bin: echo, and the strongest deposit per bin with its instance,
-  // range and speckle key. Echo, instance and range are then copied to the frame.
+  // The beam's echo, instance and range are deposited straight into the frame's rows, which are
+  // 0 outside the beam's echo extent of the last render (SonarFrame::polar_rows_known): only
+  // that extent is cleared. The strongest deposit per bin and its speckle key are kept in
+  // per-thread rows that stay in L1, padded so the deposit can work in whole vectors past the
+  // last bin. (The copies of per-thread rows to the frame that this replaces cost 2 % of a frame.)
   constexpr int kPad = 16;
-  thread_local std::vector<float> echo_row, peak_row, range_row;
-  thread_local std::vector<uint16_t> inst_row;
+  thread_local std::vector<float> peak_row;
   thread_local std::vector<uint32_t> key_row;
-  // Only bins [dirty_lo, dirty_hi) of the rows were written by this thread's last beam: the rest
-  // is still 0.
+  // Only bins [dirty_lo, dirty_hi) of the peak row were written by this thread's last beam: the
+  // rest is still 0.
   thread_local int dirty_lo = 0, dirty_hi = 0;
   const size_t padded = size_t(bins_) + kPad;
-  if (echo_row.size() != padded) {
-    echo_row.assign(padded, 0.0f);
+  if (peak_row.size() != padded) {
     peak_row.assign(padded, 0.0f);
-    range_row.assign(padded, 0.0f);
-    inst_row.assign(padded, uint16_t(0));
     key_row.resize(padded);  // bins without a deposit keep stale keys: their echo is 0
   } else if (dirty_lo < dirty_hi) {
-    const size_t lo = size_t(dirty_lo), count = size_t(dirty_hi - dirty_lo);
-    std::fill_n(echo_row.begin() + lo, count, 0.0f);
-    std::fill_n(peak_row.begin() + lo, count, 0.0f);
-    std::fill_n(range_row.begin() + lo, count, 0.0f);
-    std::fill_n(inst_row.begin() + lo, count, uint16_t(0));
+    std::fill_n(peak_row.begin() + dirty_lo, size_t(dirty_hi - dirty_lo), 0.0f);
   }
-  float* __restrict echo = echo_row.data();
+  float* __restrict echo = &f.echo[row];
   float* __restrict peak = peak_row.data();
-  uint16_t* __restrict inst = inst_row.data();
-  float* __restrict range = range_row.data();
+  uint16_t* __restrict inst = &f.polar_instance[row];
+  float* __restrict range = &f.polar_range[row];
   uint32_t* __restrict keys = key_row.data();
+  {
+    const int lo = f.echo_lo[size_t(beam)], hi = f.echo_hi[size_t(beam)];
+    if (lo < hi) {
+      std::fill(echo + lo, echo + hi, 0.0f);
+      std::fill(inst + lo, inst + hi, uint16_t(0));
+      std::fill(range + lo, range + hi, 0.0f);
+    }
+  }
 
   const SonarImaging& im = config_.imaging;
   const float inv_res = float(1.0 / config_.range_resolution_m);
@@ -556,21 +558,33 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const Vec16 t = Vec16{} + t_hit;
     const Vec16u key = Vec16u{} + ht.key[size_t(j)];
     const Vec16 lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-    for (int b = k_begin; b < k_end; b += 16) {
+    // The frame's rows end at the last bin (the next beam's row, perhaps another thread's, starts
+    // there): a vector that would cross it is stored lane by lane.
+    const auto deposit = [&](int b, auto whole) {
       const Vec16 lo_edge = float(b) + lane, hi_edge = lo_edge + 1.0f;
       const Vec16 from = lo_edge > blo ? lo_edge : Vec16{} + blo;
       const Vec16 to = hi_edge < bhi ? hi_edge : Vec16{} + bhi;
       const Vec16 overlap = to > from ? to - from : Vec16{};
       const Vec16 c = density * overlap;
-      store(echo + b, load<Vec16>(echo + b) + c);
       const Vec16 old_peak = load<Vec16>(peak + b);
       const Vec16i take = c > old_peak;
       store(peak + b, take ? c : old_peak);
-      store(range + b, take ? t : load<Vec16>(range + b));
       store(keys + b, take ? key : load<Vec16u>(keys + b));
-      const Vec16s take16 = __builtin_convertvector(take, Vec16s);
-      store(inst + b, take16 ? instance : load<Vec16s>(inst + b));
-    }
+      if constexpr (decltype(whole)::value) {
+        store(echo + b, load<Vec16>(echo + b) + c);
+        store(range + b, take ? t : load<Vec16>(range + b));
+        const Vec16s take16 = __builtin_convertvector(take, Vec16s);
+        store(inst + b, take16 ? instance : load<Vec16s>(inst + b));
+      } else {
+        for (int l = 0; l < bins_ - b; ++l) {
+          echo[b + l] += c[l];
+          if (take[l]) range[b + l] = t_hit, inst[b + l] = ht.instance[size_t(j)];
+        }
+      }
+    };
+    int b = k_begin;
+    for (; b < k_end && b + 16 <= bins_; b += 16) deposit(b, std::true_type{});
+    if (b < k_end) deposit(b, std::false_type{});
   }
   // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
   // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
@@ -582,14 +596,13 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     for (int k = k_lo; k < k_hi; ++k)
       echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
   }
-  // The deposits wrote whole vectors from k_begin: up to 15 bins past k_hi (into the padding).
+  // The deposits wrote whole vectors from k_begin: up to 15 bins past k_hi (into the padding of
+  // the peak row; in the frame's rows they added 0 and kept the range and instance, so those
+  // stay 0 outside [k_lo, k_hi)).
   dirty_lo = k_lo;
   dirty_hi = std::min(int(padded), k_hi + 15);
   f.echo_lo[size_t(beam)] = k_lo;
   f.echo_hi[size_t(beam)] = k_hi;
-  std::copy_n(echo, bins_, &f.echo[row]);
-  std::copy_n(inst, bins_, &f.polar_instance[row]);
-  std::copy_n(range, bins_, &f.polar_range[row]);
 }
 
 void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t frame_index, SonarFrame& f) const {
@@ -758,8 +771,14 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   // goes on to its next stage as soon as the sectors it reads are through this one.
   const bool sidelobes = config_.imaging.azimuth_leakage && config_.imaging.sidelobe_beams > 0;
   f.sector_sums.resize(size_t(remap_.sectors()) * bins_);
-  f.echo_lo.resize(size_t(B));
-  f.echo_hi.resize(size_t(B));
+  if (!f.polar_rows_known || f.echo_lo.size() != size_t(B) || f.echo_hi.size() != size_t(B)) {
+    std::fill(f.echo.begin(), f.echo.end(), 0.0f);
+    std::fill(f.polar_instance.begin(), f.polar_instance.end(), uint16_t(0));
+    std::fill(f.polar_range.begin(), f.polar_range.end(), 0.0f);
+    f.echo_lo.assign(size_t(B), bins_);
+    f.echo_hi.assign(size_t(B), 0);
+  }
+  f.polar_rows_known = false;  // until every beam is formed
   remap_.prepare(f);
   double seconds[3] = {0.0, 0.0, 0.0};
   pipeline_.run(
@@ -783,6 +802,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       },
       times ? seconds : nullptr);
   f.fan_zero_for = remap_.id();
+  f.polar_rows_known = true;
   if (times) {
     times->form_s += seconds[0];
     times->leak_s += seconds[1];
@@ -801,6 +821,7 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
       polar_u8.capacity() >= polar_u8.size() + kPolarU8Spare)
     return;
   beams = n_beams, bins = n_bins, width = w, height = h;
+  polar_rows_known = false;
   const size_t np = size_t(beams) * bins, nf = size_t(w) * h;
   polar.assign(np, 0.0f);
   // The fan gather reads each cell with the bytes after it (its bin neighbour has weight 0 at

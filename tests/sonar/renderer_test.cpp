@@ -262,6 +262,43 @@ TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
   EXPECT_EQ(reused.fan_instance, wide_fresh.fan_instance);
 }
 
+TEST(Renderer, AFrameWrittenByOthersOrSizedForAnotherSonarRendersAsAFreshOne) {
+  // A render clears only the bins the frame's last render left an echo in; a frame whose polar
+  // arrays something else wrote (and said so), or that was sized for another sonar, must still
+  // come out as a fresh frame does.
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  const SonarConfig c;
+  SonarConfig coarse = c;
+  coarse.range_resolution_m *= 2.0;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  const SonarRenderer r_coarse(rays, coarse, scene.description.water, kDepth);
+  Pose3 vehicle;
+  vehicle.z = -kDepth + 3.0;
+  const Isometry3 X = vehicle.toIsometry() * c.mountPose();
+  SonarFrame fresh, f;
+  r.render(X, 4, 0, fresh);
+  // The echo reaches the last bin in some beams: the deposits that end there store lane by lane.
+  EXPECT_TRUE(std::count(fresh.echo_hi.begin(), fresh.echo_hi.end(), fresh.bins) > 0);
+
+  r.render(X, 4, 0, f);
+  std::fill(f.polar_instance.begin(), f.polar_instance.end(), uint16_t(7));
+  std::fill(f.polar_range.begin(), f.polar_range.end(), 3.0f);
+  std::fill(f.echo.begin(), f.echo.end(), 1.0f);
+  f.polar_rows_known = false;
+  r.render(X, 4, 0, f);
+  EXPECT_TRUE(sameFrame(f, fresh));
+
+  // Fine to coarse (the last render's echo extents reach past the new rows' end) and back.
+  SonarFrame fresh_coarse;
+  r_coarse.render(X, 4, 0, fresh_coarse);
+  r_coarse.render(X, 4, 0, f);
+  EXPECT_EQ(f.bins, coarse.numRangeBins());
+  EXPECT_TRUE(sameFrame(f, fresh_coarse));
+  r.render(X, 4, 0, f);
+  EXPECT_TRUE(sameFrame(f, fresh));
+}
+
 TEST(Renderer, AReusedFrameEqualsAFreshOne) {
   // A render skips what the frame's last render left known to be 0 (the empty water before the
   // first echo differs from pose to pose): every output must still be what a fresh frame gets.

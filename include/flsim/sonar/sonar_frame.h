@@ -50,6 +50,11 @@ struct SonarFrame {
   std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
   std::vector<float> sector_sums;  // [sector][bin] echo summed over each sector's beams
   std::vector<int32_t> echo_lo, echo_hi;  // [beam] echo is exactly 0 outside bins [lo, hi)
+  /// Whether echo, polar_instance and polar_range are known to be 0 outside bins
+  /// [echo_lo[b], echo_hi[b]) of each beam b. A render leaves them so, and the next clears only
+  /// those bins before it forms a beam. Whatever else writes into those arrays (or into echo_lo
+  /// and echo_hi) must set it to false.
+  bool polar_rows_known{false};
 
   /// Bytes of zeroed spare capacity polar_u8 keeps past its last cell after resize(): the fan
   /// gather reads a cell with the bytes after it in one load.
