@@ -1,5 +1,9 @@
 #include "flsim/scene/seabed_texture.h"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include <opencv2/core.hpp>
 
 #include <algorithm>
@@ -72,12 +76,72 @@ SeabedTexture::SeabedTexture(const SeabedSpec& spec) {
   for (const float v : slope) max_abs = std::max(max_abs, std::abs(v));
   if (!(max_abs > 0.0f)) return;
   step_ = max_abs / 127.0f;
-  tiles_.assign(size_t(n / kTileX) * (n / kTileY), Tile{});
+  tiles_.assign(size_t(n / kTileX) * (n / kTileY) + 1, Tile{});
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x)
       for (int c = 0; c < 2; ++c)
         tiles_[tileOf(unsigned(x), unsigned(y))].v[slotOf(unsigned(x), unsigned(y)) + unsigned(c)] =
             static_cast<Code>(std::lround(std::clamp(slope[2 * (size_t(y) * n + x) + c] / step_, -127.0f, 127.0f)));
+}
+
+void SeabedTexture::slopes(int n, const float* x, const float* y, const int32_t* on, float* sx, float* sy) const {
+  int i = 0;
+#if defined(__AVX512F__)
+  if (!tiles_.empty()) {
+    // slope() on 16 points at a time, in the same operations (so the same bits). A cell's two
+    // codes are its first two bytes of a 32-bit gather (the spare tile keeps the last cell's
+    // read inside the table); lanes that are off, or past n, are not read.
+    using V = float __attribute__((vector_size(64)));
+    using Vi = int32_t __attribute__((vector_size(64)));
+    const auto floor = [](V f) {  // (the masked form: GCC 12 warns of the unmasked one's undefined source)
+      return V(_mm512_maskz_roundscale_ps(__mmask16(0xffff), __m512(f), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+    };
+    const auto* base = reinterpret_cast<const int*>(tiles_.data());
+    // The low bits of int64(f) (what slope() takes) for any f an int64 holds: f - 1024
+    // floor(f / 1024) is exact in float.
+    const auto wrap = [&](V f) {
+      const V q = floor(f * (1.0f / kSize));
+      return __builtin_convertvector(f - q * float(kSize), Vi) & (kSize - 1);
+    };
+    const auto offset = [](Vi ix, Vi iy) {  // byte offset of cell (ix, iy): tileOf() * 64 + slotOf()
+      return ((iy >> 2) * (kSize / kTileX) + (ix >> 3)) * int32_t(sizeof(Tile)) + 2 * ((iy & 3) * kTileX + (ix & 7));
+    };
+    const auto codes = [&](__mmask16 lanes, Vi off, V& cx, V& cy) {
+      const Vi w = Vi(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, __m512i(off), base, 1));
+      cx = __builtin_convertvector((w << 24) >> 24, V);
+      cy = __builtin_convertvector((w << 16) >> 24, V);
+    };
+    const auto lerp = [](V a, V b, V c, V d, V ax, V ay) {
+      const V top = a + (b - a) * ax, bot = c + (d - c) * ax;
+      return top + (bot - top) * ay;
+    };
+    for (; i < n; i += 16) {
+      const int m = std::min(16, n - i);
+      const __mmask16 in = _cvtu32_mask16((1U << m) - 1U);
+      const __mmask16 lanes = _mm512_mask_cmpneq_epi32_mask(in, _mm512_maskz_loadu_epi32(in, on + i), _mm512_setzero_si512());
+      const V fx = V(_mm512_maskz_loadu_ps(lanes, x + i)) * kInvCell;
+      const V fy = V(_mm512_maskz_loadu_ps(lanes, y + i)) * kInvCell;
+      const V flx = floor(fx), fly = floor(fy);
+      const V ax = fx - flx, ay = fy - fly;
+      const Vi ix = wrap(flx), iy = wrap(fly);
+      const Vi jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
+      V ax0, ay0, bx, by, cx, cy, dx, dy;
+      codes(lanes, offset(ix, iy), ax0, ay0);
+      codes(lanes, offset(jx, iy), bx, by);
+      codes(lanes, offset(ix, jy), cx, cy);
+      codes(lanes, offset(jx, jy), dx, dy);
+      const V rx = step_ * lerp(ax0, bx, cx, dx, ax, ay);
+      const V ry = step_ * lerp(ay0, by, cy, dy, ax, ay);
+      _mm512_mask_storeu_ps(sx + i, in, _mm512_maskz_mov_ps(lanes, __m512(rx)));
+      _mm512_mask_storeu_ps(sy + i, in, _mm512_maskz_mov_ps(lanes, __m512(ry)));
+    }
+    return;
+  }
+#endif
+  for (; i < n; ++i) {
+    sx[i] = sy[i] = 0.0f;
+    if (on[i]) slope(x[i], y[i], sx[i], sy[i]);
+  }
 }
 
 }  // namespace flsim

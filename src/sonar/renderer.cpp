@@ -391,10 +391,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     }
   });
   const int n = n_hits;
-  for (int j = 0; j < n; ++j) {
-    ht.sx[size_t(j)] = ht.sy[size_t(j)] = 0.0f;
-    if (ht.textured[size_t(j)]) texture.slope(ht.px[size_t(j)], ht.py[size_t(j)], ht.sx[size_t(j)], ht.sy[size_t(j)]);
-  }
+  texture.slopes(n, ht.px.data(), ht.py.data(), ht.textured.data(), ht.sx.data(), ht.sy.data());
   {
     // The table's fields as arrays (they do not overlap), and the ray table's at this beam.
     float* __restrict nxs = ht.nx.data();

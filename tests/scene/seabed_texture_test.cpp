@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
 
 namespace flsim {
 namespace {
@@ -92,6 +95,42 @@ TEST(SeabedTexture, RipplesSlopeAlongTheirDirection) {
   }
   EXPECT_NEAR(peak, 0.15, 0.01);
   EXPECT_LT(worst_off_axis, 0.15 * 0.05);
+}
+
+TEST(SeabedTexture, BatchedLookupsEqualSingleOnesBitForBit) {
+  // slopes() must give slope()'s bits, 0 where a point is off, whatever the batch length (whole
+  // vectors and a remainder), and at the table's last cell (whose right and lower neighbours wrap
+  // to the first ones), at negative coordinates and periods away.
+  const SeabedTexture t(relief(0.12));
+  std::vector<float> x, y;
+  std::vector<int32_t> on;
+  const float last = float((SeabedTexture::kSize - 1 + 0.5) * SeabedTexture::kCellM);
+  for (const float period : {0.0f, float(kPeriod), float(-3 * kPeriod), float(1000 * kPeriod)}) {
+    x.push_back(last + period), y.push_back(last - period), on.push_back(-1);
+    x.push_back(-0.001f + period), y.push_back(-0.001f), on.push_back(-1);
+  }
+  for (int i = 0; i < 700; ++i) {
+    x.push_back(-60.0f + 0.1731f * float(i)), y.push_back(25.0f - 0.0917f * float(i));
+    on.push_back(i % 7 == 3 ? 0 : -1);
+  }
+  for (const int n : {int(x.size()), 1, 15, 16, 17, 33}) {
+    std::vector<float> sx(size_t(n), 9.0f), sy(size_t(n), 9.0f);
+    t.slopes(n, x.data(), y.data(), on.data(), sx.data(), sy.data());
+    int differ = 0, nonzero = 0;
+    for (int i = 0; i < n; ++i) {
+      float ex = 0.0f, ey = 0.0f;
+      if (on[size_t(i)]) t.slope(x[size_t(i)], y[size_t(i)], ex, ey);
+      differ += std::memcmp(&ex, &sx[size_t(i)], sizeof ex) != 0 || std::memcmp(&ey, &sy[size_t(i)], sizeof ey) != 0;
+      nonzero += ex != 0.0f;
+    }
+    EXPECT_EQ(differ, 0) << n;
+    EXPECT_GT(nonzero, n / 2) << n;
+  }
+  // A flat seabed has no table: all 0.
+  const SeabedTexture flat(relief(0.0));
+  std::vector<float> sx(x.size(), 9.0f), sy(x.size(), 9.0f);
+  flat.slopes(int(x.size()), x.data(), y.data(), on.data(), sx.data(), sy.data());
+  EXPECT_EQ(std::count(sx.begin(), sx.end(), 0.0f) + std::count(sy.begin(), sy.end(), 0.0f), long(2 * x.size()));
 }
 
 }  // namespace

@@ -38,6 +38,10 @@ class SeabedTexture {
     }
   }
 
+  /// slope() at n points at once: (sx[i], sy[i]) = slope(x[i], y[i]) where on[i] != 0, else 0,
+  /// bit for bit. The lookups are independent, so they run on vectors (with AVX-512).
+  void slopes(int n, const float* x, const float* y, const int32_t* on, float* sx, float* sy) const;
+
   /// The table's quantisation step of a slope component (a value is off by at most half of it).
   float quantisationStep() const { return step_; }
 
@@ -66,7 +70,7 @@ class SeabedTexture {
   static size_t tileOf(unsigned x, unsigned y) { return size_t(y / kTileY) * (kSize / kTileX) + size_t(x / kTileX); }
   static unsigned slotOf(unsigned x, unsigned y) { return 2 * ((y % kTileY) * kTileX + x % kTileX); }
   const Code* at(unsigned x, unsigned y) const { return &tiles_[tileOf(x, y)].v[slotOf(x, y)]; }
-  std::vector<Tile> tiles_;
+  std::vector<Tile> tiles_;  // plus one spare tile at the end: a vector lookup reads 4 bytes a cell
   float step_{0.0f};
   double noise_rms_{0.0};
 };
