@@ -32,7 +32,7 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 
 // FNV-1a over the bytes of an array, continuing from `h`.
 template <typename T>
-uint64_t digest(const std::vector<T>& v, uint64_t h) {
+uint64_t digest(const AlignedVector<T>& v, uint64_t h) {
   return fnv1a64(v.data(), v.size() * sizeof(T), h);
 }
 

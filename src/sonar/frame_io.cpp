@@ -87,7 +87,7 @@ cv::Mat fanInstanceImage(const SonarFrame& f) {
 }
 
 template <typename T>
-static cv::Mat polarDisplay(const std::vector<T>& src, const SonarFrame& f, int type) {
+static cv::Mat polarDisplay(const AlignedVector<T>& src, const SonarFrame& f, int type) {
   cv::Mat m(f.bins, f.beams, type);
   for (int k = 0; k < f.bins; ++k)
     for (int b = 0; b < f.beams; ++b) m.at<T>(f.bins - 1 - k, f.beams - 1 - b) = src[f.polarIndex(b, k)];

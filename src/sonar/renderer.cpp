@@ -50,16 +50,16 @@ void store(T* p, const V& v) {
 // Scratch of formBeam: the beam's hits in [min range, max range) in ray order, a field to an
 // array (so shading works on whole vectors of hits), and every ray's hit distance and surface.
 struct HitTable {
-  std::vector<float> ray_t;        // [ray] hit distance
-  std::vector<int32_t> ray_geom;   // [ray] geometry hit, -1 none
-  std::vector<int32_t> ray, geom;  // [hit] its ray, and geometry
-  std::vector<float> t, nx, ny, nz, dx, dy, dz, px, py, pz, sx, sy, nd, cos_i;
-  std::vector<float> weight, elx, ely, elz, azx, azy;  // the hit's ray's, from the ray table
-  std::vector<int32_t> textured;  // -1 textured surface (seabed), 0 not
-  std::vector<float> reflectivity, specular, inv_two_s2, lobe;
-  std::vector<uint16_t> instance;
-  std::vector<float> energy, lo, hi;  // echo energy and range footprint
-  std::vector<uint32_t> key;          // speckle key
+  AlignedVector<float> ray_t;        // [ray] hit distance
+  AlignedVector<int32_t> ray_geom;   // [ray] geometry hit, -1 none
+  AlignedVector<int32_t> ray, geom;  // [hit] its ray, and geometry
+  AlignedVector<float> t, nx, ny, nz, dx, dy, dz, px, py, pz, sx, sy, nd, cos_i;
+  AlignedVector<float> weight, elx, ely, elz, azx, azy;  // the hit's ray's, from the ray table
+  AlignedVector<int32_t> textured;  // -1 textured surface (seabed), 0 not
+  AlignedVector<float> reflectivity, specular, inv_two_s2, lobe;
+  AlignedVector<uint16_t> instance;
+  AlignedVector<float> energy, lo, hi;  // echo energy and range footprint
+  AlignedVector<uint32_t> key;          // speckle key
   void resize(size_t rays) {
     for (auto* v : {&ray_t, &t,  &nx, &ny,    &nz,           &dx,       &dy,         &dz,   &px,     &py, &pz,
                     &sx,    &sy, &nd, &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy, &lo, &hi,
@@ -263,8 +263,8 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   // per-thread rows that stay in L1, padded so the deposit can work in whole vectors past the
   // last bin. (The copies of per-thread rows to the frame that this replaces cost 2 % of a frame.)
   constexpr int kPad = 16;
-  thread_local std::vector<float> peak_row;
-  thread_local std::vector<uint32_t> key_row;
+  thread_local AlignedVector<float> peak_row;
+  thread_local AlignedVector<uint32_t> key_row;
   // Only bins [dirty_lo, dirty_hi) of the peak row were written by this thread's last beam: the
   // rest is still 0.
   thread_local int dirty_lo = 0, dirty_hi = 0;
@@ -325,10 +325,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const __mmask16 hit = _mm512_mask_cmpneq_epi32_mask(lanes, geom, _mm512_set1_epi32(-1));
     const __mmask16 in = _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(hit, t, _mm512_set1_ps(rmin), _CMP_GE_OQ),
                                                  t, _mm512_set1_ps(rmax), _CMP_LT_OQ);
-    const auto put = [&](std::vector<float>& v, __m512 x) {
+    const auto put = [&](AlignedVector<float>& v, __m512 x) {
       _mm512_storeu_ps(v.data() + j0, _mm512_maskz_compress_ps(in, x));
     };
-    const auto puti = [&](std::vector<int32_t>& v, __m512i x) {
+    const auto puti = [&](AlignedVector<int32_t>& v, __m512i x) {
       _mm512_storeu_si512(v.data() + j0, _mm512_maskz_compress_epi32(in, x));
     };
     const __m512 dxv = _mm512_loadu_ps(rh.ray.dir_x), dyv = _mm512_loadu_ps(rh.ray.dir_y),
@@ -349,7 +349,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
     // The rays' table entries, by hit: the shading then loads them as vectors (by ray, each was
     // a gather, as costly for a lane off as on, and a beam's 20-odd hits fill one and a half).
-    const auto ray_field = [&](std::vector<float>& v, const std::vector<float>& table) {
+    const auto ray_field = [&](AlignedVector<float>& v, const std::vector<float>& table) {
       put(v, _mm512_maskz_loadu_ps(lanes, table.data() + base + size_t(r0)));
     };
     ray_field(ht.weight, ray_weight_);
@@ -619,7 +619,7 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   // started at b0 from whole-sector sums where it can, then slid beam by beam (restarted every
   // sector, so rounding does not build up and does not depend on how sectors meet threads).
   const bool floor_on = im.azimuth_leakage && S > 0;
-  thread_local std::vector<float> window_row;
+  thread_local AlignedVector<float> window_row;
   float* __restrict window = nullptr;
   if (floor_on) {
     window_row.assign(size_t(n), 0.0f);

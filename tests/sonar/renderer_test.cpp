@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numeric>
 
@@ -627,6 +628,27 @@ TEST(Renderer, SpeckleDecorrelatesAsTheSonarMoves) {
   const auto moved = speckleRatio(rays, scene, sonarPose(c, 0.5, 0.3));     // half a metre: new ones
   EXPECT_GT(correlation(still, nudged), 0.8);
   EXPECT_LT(std::abs(correlation(still, moved)), 0.1);
+}
+
+bool line(const void* p) {
+  return reinterpret_cast<uintptr_t>(p) % 64 == 0;
+}
+
+TEST(SonarFrame, EveryArrayStartsOnACacheLine) {
+  SonarFrame f;
+  f.resize(37, 101, 63, 29);  // sizes that are no multiple of a line
+  const SonarFrame copy = f;
+  for (const SonarFrame* g : {static_cast<const SonarFrame*>(&f), &copy}) {
+    EXPECT_TRUE(line(g->polar.data()));
+    EXPECT_TRUE(line(g->polar_u8.data()));
+    EXPECT_TRUE(line(g->polar_instance.data()));
+    EXPECT_TRUE(line(g->polar_range.data()));
+    EXPECT_TRUE(line(g->polar_key.data()));
+    EXPECT_TRUE(line(g->echo.data()));
+    EXPECT_TRUE(line(g->fan.data()));
+    EXPECT_TRUE(line(g->fan_instance.data()));
+    EXPECT_TRUE(line(g->fan_range.data()));
+  }
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <vector>
 
+#include "flsim/util/aligned_vector.h"
+
 namespace flsim {
 
 /// Ground-truth instance ids: 0 no echo, 1 seabed, 2 + j asset j.
@@ -25,16 +27,18 @@ inline uint32_t contestKey(uint16_t instance, float strength) {
   return instance != kNoEcho ? bits + 1U : 0U;
 }
 
+/// The [beam][bin] and [v][u] arrays start on a cache line (AlignedVector), so the renderer's
+/// 64-byte vectors over whole rows never straddle two lines.
 struct SonarFrame {
   int beams{0}, bins{0}, width{0}, height{0};
-  std::vector<float> polar;              // linear intensity after TVG (what is compressed)
-  std::vector<uint8_t> polar_u8;         // display value
-  std::vector<uint16_t> polar_instance;  // strongest-return instance id
-  std::vector<float> polar_range;        // [m] range of that return (0 = none)
-  std::vector<uint8_t> fan;
-  std::vector<uint16_t> fan_instance;
-  std::vector<float> fan_range;      // [m]
-  std::vector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
+  AlignedVector<float> polar;              // linear intensity after TVG (what is compressed)
+  AlignedVector<uint8_t> polar_u8;         // display value
+  AlignedVector<uint16_t> polar_instance;  // strongest-return instance id
+  AlignedVector<float> polar_range;        // [m] range of that return (0 = none)
+  AlignedVector<uint8_t> fan;
+  AlignedVector<uint16_t> fan_instance;
+  AlignedVector<float> fan_range;      // [m]
+  AlignedVector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
   /// The FanRemap::id() of the fan for which this frame knows where its fan arrays are 0 (0:
   /// for none): the pixels outside the fan (40% of the default image), and in each sector the
   /// ground-truth records from fan_zero_from on (the empty water before the first echo). A
@@ -44,11 +48,11 @@ struct SonarFrame {
   std::vector<int32_t> fan_zero_from;
 
   /// [beam][bin] contestKey() of each polar cell: what the fan's ground truth compares.
-  std::vector<uint32_t> polar_key;
+  AlignedVector<uint32_t> polar_key;
 
   // Scratch (kept to avoid reallocation).
-  std::vector<float> echo;         // [beam][bin] accumulated echo before leakage
-  std::vector<float> sector_sums;  // [sector][bin] echo summed over each sector's beams
+  AlignedVector<float> echo;         // [beam][bin] accumulated echo before leakage
+  AlignedVector<float> sector_sums;  // [sector][bin] echo summed over each sector's beams
   std::vector<int32_t> echo_lo, echo_hi;  // [beam] echo is exactly 0 outside bins [lo, hi)
   /// Whether echo, polar_instance and polar_range are known to be 0 outside bins
   /// [echo_lo[b], echo_hi[b]) of each beam b. A render leaves them so, and the next clears only
