@@ -118,7 +118,8 @@ void SeabedTexture::slopes(int n, const float* x, const float* y, const int32_t*
     for (; i < n; i += 16) {
       const int m = std::min(16, n - i);
       const __mmask16 in = _cvtu32_mask16((1U << m) - 1U);
-      const __mmask16 lanes = _mm512_mask_cmpneq_epi32_mask(in, _mm512_maskz_loadu_epi32(in, on + i), _mm512_setzero_si512());
+      const __mmask16 lanes =
+          _mm512_mask_cmpneq_epi32_mask(in, _mm512_maskz_loadu_epi32(in, on + i), _mm512_setzero_si512());
       const V fx = V(_mm512_maskz_loadu_ps(lanes, x + i)) * kInvCell;
       const V fy = V(_mm512_maskz_loadu_ps(lanes, y + i)) * kInvCell;
       const V flx = floor(fx), fly = floor(fy);

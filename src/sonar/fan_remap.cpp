@@ -179,6 +179,9 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
   display_begin_.assign(size_t(sectors) + 1, 0);
   for (int s = 0; s < sectors; ++s) {
+    // Each sector's records from a multiple of 16 on (after unused ones), so its vectors of 16
+    // records are whole cache lines.
+    while (display_cell_.size() % 16 != 0) display_cell_.push_back(0), display_weights_.push_back(0);
     for (const int32_t p : by_sector[size_t(s)]) {
       const size_t q = size_t(p);
       if (cell_[q] < 0) continue;
@@ -295,7 +298,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   // cell's byte and the next), then blend() in 32-bit lanes.
   const Run& last_run = display_runs_[size_t(run_end) - 1];
   const int n = last_run.record + last_run.count - first;
-  thread_local std::vector<uint8_t> row;
+  thread_local AlignedVector<uint8_t> row;
   if (row.size() < size_t(n) + 16) row.resize(size_t(n) + 16);
   uint8_t* __restrict values = row.data();
   using Vec16i = int32_t __attribute__((vector_size(64)));

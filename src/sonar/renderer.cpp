@@ -349,7 +349,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
     // The rays' table entries, by hit: the shading then loads them as vectors (by ray, each was
     // a gather, as costly for a lane off as on, and a beam's 20-odd hits fill one and a half).
-    const auto ray_field = [&](AlignedVector<float>& v, const std::vector<float>& table) {
+    const auto ray_field = [&](AlignedVector<float>& v, const AlignedVector<float>& table) {
       put(v, _mm512_maskz_loadu_ps(lanes, table.data() + base + size_t(r0)));
     };
     ray_field(ht.weight, ray_weight_);

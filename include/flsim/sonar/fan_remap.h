@@ -8,6 +8,7 @@
 
 #include "flsim/sonar/projection.h"
 #include "flsim/sonar/sonar_frame.h"
+#include "flsim/util/aligned_vector.h"
 
 namespace flsim {
 
@@ -90,8 +91,8 @@ class FanRemap {
   };
   std::vector<Run> display_runs_;
   std::vector<int32_t> display_begin_;
-  std::vector<int32_t> display_cell_;
-  std::vector<uint32_t> display_weights_;
+  AlignedVector<int32_t> display_cell_;  // (each sector's from a multiple of 16 on)
+  AlignedVector<uint32_t> display_weights_;
   // The ground truth, one record per in-fan pixel, grouped by the number K of cells centred in
   // the pixel: a record of contests_[K] is {pixel, nearest cell, its K cells in cell order}. The
   // strongest of the K cells that has an echo wins, else the nearest cell. K = 0 also holds the

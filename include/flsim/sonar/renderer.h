@@ -14,6 +14,7 @@
 #include "flsim/sonar/projection.h"
 #include "flsim/sonar/sonar_config.h"
 #include "flsim/sonar/sonar_frame.h"
+#include "flsim/util/aligned_vector.h"
 #include "flsim/util/stage_pipeline.h"
 
 namespace flsim {
@@ -69,16 +70,17 @@ class SonarRenderer {
   int rays_per_beam_{0};
   double absorption_db_per_m_{0.0};
 
-  // Ray table, [beam][ray] with ray = sub * elevation_rays + k; directions in S.
-  std::vector<float> dir_x_, dir_y_, dir_z_;
-  std::vector<float> ray_weight_;          // elevation pattern x solid angle share
-  std::vector<float> el_x_, el_y_, el_z_;  // unit elevation tangent, for the range footprint
-  std::vector<float> az_x_, az_y_;         // unit azimuth tangent (z = 0)
-  std::vector<float> beam_dtheta_;         // [rad] azimuth extent of one sub-beam ray per beam
-  float dphi_{0.0f};                       // [rad] elevation extent of one ray
+  // Ray table, [beam][ray] with ray = sub * elevation_rays + k; directions in S. On cache lines,
+  // like the per-bin tables: a packet's 16 rays are one line of each.
+  AlignedVector<float> dir_x_, dir_y_, dir_z_;
+  AlignedVector<float> ray_weight_;          // elevation pattern x solid angle share
+  AlignedVector<float> el_x_, el_y_, el_z_;  // unit elevation tangent, for the range footprint
+  AlignedVector<float> az_x_, az_y_;         // unit azimuth tangent (z = 0)
+  std::vector<float> beam_dtheta_;           // [rad] azimuth extent of one sub-beam ray per beam
+  float dphi_{0.0f};                         // [rad] elevation extent of one ray
 
-  std::vector<float> loss_;    // per bin: spreading and absorption (1 when off)
-  std::vector<float> tvg_;     // per bin: time-varied gain (1 when off, 0 below min range)
+  AlignedVector<float> loss_;  // per bin: spreading and absorption (1 when off)
+  AlignedVector<float> tvg_;   // per bin: time-varied gain (1 when off, 0 below min range)
   std::vector<float> kernel_;  // azimuth main lobe taps, centred; size 2K + 1
   float sidelobe_floor_{0.0f};
   std::vector<uint8_t> compress_lut_;  // normalised dB -> 8 bit (gamma)
