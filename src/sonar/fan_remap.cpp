@@ -198,16 +198,21 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   }
   // The beams each sector's gather reads: its ground-truth records' and its display corners'.
   beams_read_.assign(2 * size_t(sectors), 0);
+  display_beams_.assign(2 * size_t(sectors), 0);
   for (int s = 0; s < sectors; ++s) {
     int lo = sector_beams_[2 * size_t(s)], hi = sector_beams_[2 * size_t(s) + 1];
     if (lo > hi) lo = beams, hi = -1;
     if (display_begin_[size_t(s)] < display_begin_[size_t(s) + 1]) {
       const Run& last = display_runs_[size_t(display_begin_[size_t(s) + 1]) - 1];
+      int corner_lo = beams, corner_hi = -1;
       for (int32_t i = display_runs_[size_t(display_begin_[size_t(s)])].record; i < last.record + last.count; ++i) {
         const int b = display_cell_[size_t(i)] / bins;
+        corner_lo = std::min(corner_lo, b), corner_hi = std::max(corner_hi, b);
         lo = std::min(lo, b);
         hi = std::max(hi, (display_weights_[size_t(i)] & kNextBeam) != 0 ? b + 1 : b);
       }
+      display_beams_[2 * size_t(s)] = corner_lo;
+      display_beams_[2 * size_t(s) + 1] = corner_hi;
     }
     beams_read_[2 * size_t(s)] = lo <= hi ? lo : 0;
     beams_read_[2 * size_t(s) + 1] = lo <= hi ? hi : -1;
@@ -294,27 +299,45 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   // run's from that row into the image. A run is 8 pixels on average (a sector's share of an
   // image row), so blending run by run left half of every vector empty, and a gather costs
   // the same for an empty lane as for a full one: the gathers were most of this loop's time.
-  // Per vector: the corner cells and their bin neighbours in two gathers of 32-bit words (a
-  // cell's byte and the next), then blend() in 32-bit lanes.
+  // Per vector: the four corners of each pixel in one gather of 32-bit words from the sector's
+  // rows as beam pairs (word (b, k) holds cells (b, k) and (b + 1, k), so a word and the next
+  // are the corners), then blend() in 32-bit lanes. (With the bytes of polar_u8 it took two
+  // gathers, a cell and its bin neighbour in each beam; building the pairs costs a tenth of
+  // the gathers they save.)
   const Run& last_run = display_runs_[size_t(run_end) - 1];
   const int n = last_run.record + last_run.count - first;
   thread_local AlignedVector<uint8_t> row;
   if (row.size() < size_t(n) + 16) row.resize(size_t(n) + 16);
   uint8_t* __restrict values = row.data();
+  const int beam_lo = display_beams_[2 * size_t(sector)], beam_hi = display_beams_[2 * size_t(sector) + 1];
+  const int beams = f.beams;
+  thread_local AlignedVector<uint16_t> pair_rows;
+  // One spare word: the last cell's bin neighbour (weight 0) is read with it.
+  pair_rows.resize(size_t(beam_hi - beam_lo + 1) * size_t(bins_) + 1);
+  uint16_t* __restrict pairs = pair_rows.data();
+  for (int b = beam_lo; b <= beam_hi; ++b) {
+    const uint8_t* __restrict a = pu8 + size_t(b) * size_t(bins_);
+    uint16_t* __restrict to = pairs + size_t(b - beam_lo) * size_t(bins_);
+    if (b + 1 < beams) {  // (else the pixels' beam weight is 0)
+      const uint8_t* __restrict next = a + bins_;
+      for (int k = 0; k < bins_; ++k) to[k] = uint16_t(a[k] | next[k] << 8);
+    } else {
+      for (int k = 0; k < bins_; ++k) to[k] = a[k];
+    }
+  }
+  pairs[pair_rows.size() - 1] = 0;
+  const int32_t cell_base = beam_lo * bins_;
   using Vec16i = int32_t __attribute__((vector_size(64)));
   using Vec16b = uint8_t __attribute__((vector_size(16)));
-  const auto lerp = [](Vec16i pair, Vec16i w) {  // (a << 8) + (b - a) w
-    const Vec16i a = pair & 0xff, b = (pair >> 8) & 0xff;
-    return (a << 8) + (b - a) * w;
-  };
   for (int j = 0; j < n; j += 16) {
     const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, n - j)) - 1U);
-    const Vec16i cv = Vec16i(_mm512_maskz_loadu_epi32(lanes, cells + j));
+    const Vec16i cv = Vec16i(_mm512_maskz_loadu_epi32(lanes, cells + j)) - cell_base;
     const Vec16i qv = Vec16i(_mm512_maskz_loadu_epi32(lanes, weights + j));
     const Vec16i wb = qv & int32_t(kWeightMask), wk = (qv >> int32_t(kWeightBits)) & int32_t(kWeightMask);
-    const Vec16i dv = (qv & int32_t(kNextBeam)) != 0 ? cv + bins_ : cv;
-    const Vec16i top = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(cv), pu8, 1)), wk);
-    const Vec16i bot = lerp(Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(dv), pu8, 1)), wk);
+    const Vec16i w = Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(cv), pairs, 2));
+    // Bytes: (b, k), (b + 1, k), (b, k + 1), (b + 1, k + 1).
+    const Vec16i a = w & 0xff, d = (w >> 8) & 0xff, b = (w >> 16) & 0xff, e = (w >> 24) & 0xff;
+    const Vec16i top = (a << 8) + (b - a) * wk, bot = (d << 8) + (e - d) * wk;
     const Vec16i v = ((top << 8) + (bot - top) * wb + 32768) >> 16;
     _mm_storeu_si128(reinterpret_cast<__m128i*>(values + j), __m128i(__builtin_convertvector(v, Vec16b)));
   }

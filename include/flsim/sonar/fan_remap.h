@@ -113,7 +113,8 @@ class FanRemap {
   std::vector<int32_t> overflow_;  // {pixel, nearest, count, reach, cells...}
   std::vector<int32_t> overflow_begin_;
   std::vector<int32_t> sector_beams_;
-  std::vector<int32_t> beams_read_;  // [2s], [2s + 1]: beamsRead(s)
+  std::vector<int32_t> beams_read_;     // [2s], [2s + 1]: beamsRead(s)
+  std::vector<int32_t> display_beams_;  // [2s], [2s + 1]: first and last beam of sector s's corner cells
 
   /// Bins below this are empty in every beam sector `s` reads (0 if `f` does not say).
   int emptyBelow(const SonarFrame& f, int sector) const;
