@@ -93,6 +93,7 @@ void SeabedTexture::slopes(int n, const float* x, const float* y, const int32_t*
     // read inside the table); lanes that are off, or past n, are not read.
     using V = float __attribute__((vector_size(64)));
     using Vi = int32_t __attribute__((vector_size(64)));
+    using Vu = uint32_t __attribute__((vector_size(64)));
     const auto floor = [](V f) {  // (the masked form: GCC 12 warns of the unmasked one's undefined source)
       return V(_mm512_maskz_roundscale_ps(__mmask16(0xffff), __m512(f), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
     };
@@ -101,19 +102,15 @@ void SeabedTexture::slopes(int n, const float* x, const float* y, const int32_t*
     // floor(f / 1024) is exact in float.
     const auto wrap = [&](V f) {
       const V q = floor(f * (1.0f / kSize));
-      return __builtin_convertvector(f - q * float(kSize), Vi) & (kSize - 1);
+      return Vu(__builtin_convertvector(f - q * float(kSize), Vi) & (kSize - 1));
     };
-    const auto offset = [](Vi ix, Vi iy) {  // byte offset of cell (ix, iy): tileOf() * 64 + slotOf()
-      return ((iy >> 2) * (kSize / kTileX) + (ix >> 3)) * int32_t(sizeof(Tile)) + 2 * ((iy & 3) * kTileX + (ix & 7));
+    const auto offset = [](Vu ix, Vu iy) {  // byte offset of cell (ix, iy)
+      return tileOf(ix, iy) * unsigned(sizeof(Tile)) + slotOf(ix, iy);
     };
-    const auto codes = [&](__mmask16 lanes, Vi off, V& cx, V& cy) {
+    const auto codes = [&](__mmask16 lanes, Vu off, V& cx, V& cy) {
       const Vi w = Vi(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, __m512i(off), base, 1));
       cx = __builtin_convertvector((w << 24) >> 24, V);
       cy = __builtin_convertvector((w << 16) >> 24, V);
-    };
-    const auto lerp = [](V a, V b, V c, V d, V ax, V ay) {
-      const V top = a + (b - a) * ax, bot = c + (d - c) * ax;
-      return top + (bot - top) * ay;
     };
     for (; i < n; i += 16) {
       const int m = std::min(16, n - i);
@@ -124,15 +121,15 @@ void SeabedTexture::slopes(int n, const float* x, const float* y, const int32_t*
       const V fy = V(_mm512_maskz_loadu_ps(lanes, y + i)) * kInvCell;
       const V flx = floor(fx), fly = floor(fy);
       const V ax = fx - flx, ay = fy - fly;
-      const Vi ix = wrap(flx), iy = wrap(fly);
-      const Vi jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
+      const Vu ix = wrap(flx), iy = wrap(fly);
+      const Vu jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
       V ax0, ay0, bx, by, cx, cy, dx, dy;
       codes(lanes, offset(ix, iy), ax0, ay0);
       codes(lanes, offset(jx, iy), bx, by);
       codes(lanes, offset(ix, jy), cx, cy);
       codes(lanes, offset(jx, jy), dx, dy);
-      const V rx = step_ * lerp(ax0, bx, cx, dx, ax, ay);
-      const V ry = step_ * lerp(ay0, by, cy, dy, ax, ay);
+      const V rx = step_ * lerp2(ax0, bx, cx, dx, ax, ay);
+      const V ry = step_ * lerp2(ay0, by, cy, dy, ax, ay);
       _mm512_mask_storeu_ps(sx + i, in, _mm512_maskz_mov_ps(lanes, __m512(rx)));
       _mm512_mask_storeu_ps(sy + i, in, _mm512_maskz_mov_ps(lanes, __m512(ry)));
     }

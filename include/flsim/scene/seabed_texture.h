@@ -33,8 +33,8 @@ class SeabedTexture {
       const Code* b = at(jx, iy);
       const Code* c = at(ix, jy);
       const Code* d = at(jx, jy);
-      sx = step_ * lerp2(a[0], b[0], c[0], d[0], ax, ay);
-      sy = step_ * lerp2(a[1], b[1], c[1], d[1], ax, ay);
+      sx = step_ * lerp2<float>(a[0], b[0], c[0], d[0], ax, ay);
+      sy = step_ * lerp2<float>(a[1], b[1], c[1], d[1], ax, ay);
     }
   }
 
@@ -50,8 +50,10 @@ class SeabedTexture {
 
  private:
   static constexpr float kInvCell = static_cast<float>(1.0 / kCellM);
-  static float lerp2(float a, float b, float c, float d, float ax, float ay) {
-    const float top = a + (b - a) * ax, bot = c + (d - c) * ax;
+  // On floats, or on vectors of them (slopes()): the same operations, so the same bits.
+  template <typename F>
+  static F lerp2(F a, F b, F c, F d, F ax, F ay) {
+    const F top = a + (b - a) * ax, bot = c + (d - c) * ax;
     return top + (bot - top) * ay;
   }
 
@@ -66,9 +68,16 @@ class SeabedTexture {
   struct alignas(64) Tile {
     Code v[2 * kTileX * kTileY];
   };
-  // (x, y) in [0, kSize): unsigned, so the divisions are shifts.
-  static size_t tileOf(unsigned x, unsigned y) { return size_t(y / kTileY) * (kSize / kTileX) + size_t(x / kTileX); }
-  static unsigned slotOf(unsigned x, unsigned y) { return 2 * ((y % kTileY) * kTileX + x % kTileX); }
+  // (x, y) in [0, kSize): unsigned (or vectors of unsigned, in slopes()), so the divisions are
+  // shifts.
+  template <typename U>
+  static U tileOf(U x, U y) {
+    return y / kTileY * (kSize / kTileX) + x / kTileX;
+  }
+  template <typename U>
+  static U slotOf(U x, U y) {
+    return 2 * (y % kTileY * kTileX + x % kTileX);
+  }
   const Code* at(unsigned x, unsigned y) const { return &tiles_[tileOf(x, y)].v[slotOf(x, y)]; }
   std::vector<Tile> tiles_;  // plus one spare tile at the end: a vector lookup reads 4 bytes a cell
   float step_{0.0f};
