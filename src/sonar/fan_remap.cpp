@@ -156,14 +156,29 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       const size_t K = copy ? 0 : size_t(count);
       contests_[K].insert(contests_[K].end(), {p, nearest_[q]});
       if (!copy) contests_[K].insert(contests_[K].end(), first, first + count);
-      reach_[K].push_back(top);
+      if (K > 0) reach_[K].push_back(top);
     }
     outside_begin_[size_t(s) + 1] = int32_t(outside_.size());
+    // The copies in cell order (beam by beam, each from its far end): their reads of the cells
+    // stream along the beams' rows instead of jumping from beam to beam as the pixels of a row
+    // do. (The other groups' reads are no faster so, and they keep their suffixes of empty water.)
+    {
+      const auto from = contests_[0].begin() + 2 * std::ptrdiff_t(contest_begin_[0][size_t(s)]);
+      std::vector<std::pair<int32_t, int32_t>> copies;  // (cell, pixel)
+      for (auto c = from; c != contests_[0].end(); c += 2) copies.emplace_back(c[1], c[0]);
+      std::sort(copies.begin(), copies.end(), [&](const auto& a, const auto& b) {
+        const int32_t beam_a = a.first / bins, beam_b = b.first / bins;
+        return beam_a != beam_b ? beam_a < beam_b : a.first > b.first;
+      });
+      auto c = from;
+      for (const auto& [cell, pixel] : copies) *c++ = pixel, *c++ = cell;
+    }
     // Each record's reach becomes the highest over it and the sector's records after it.
     for (size_t k = 0; k <= size_t(kMaxContest); ++k) {
+      contest_begin_[k][size_t(s) + 1] = int32_t(contests_[k].size() / (2 + k));
+      if (k == 0) continue;
       std::vector<int32_t>& r = reach_[k];
       const int32_t begin = contest_begin_[k][size_t(s)];
-      contest_begin_[k][size_t(s) + 1] = int32_t(r.size());
       for (int32_t i = int32_t(r.size()) - 2; i >= begin; --i) r[size_t(i)] = std::max(r[size_t(i)], r[size_t(i) + 1]);
     }
     std::vector<size_t> heads;
@@ -368,10 +383,13 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
   constexpr int kStride = 2 + K;
   const std::vector<int32_t>& records = contests_[K];
   const int32_t first = contest_begin_[K][size_t(sector)], last = contest_begin_[K][size_t(sector) + 1];
-  // Records from `split` on read only empty cells.
-  const int32_t* reach = reach_[K].data();
-  const int32_t split =
-      int32_t(std::partition_point(reach + first, reach + last, [&](int32_t k) { return k >= empty_below; }) - reach);
+  // Records from `split` on read only empty cells (the copies, in cell order, are all read).
+  int32_t split = last;
+  if constexpr (K > 0) {
+    const int32_t* reach = reach_[K].data();
+    split =
+        int32_t(std::partition_point(reach + first, reach + last, [&](int32_t k) { return k >= empty_below; }) - reach);
+  }
   const int32_t* __restrict r = records.data() + size_t(first) * kStride;
   const int32_t* const mid = records.data() + size_t(split) * kStride;
   const int32_t* const end = records.data() + size_t(last) * kStride;

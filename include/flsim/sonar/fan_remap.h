@@ -98,12 +98,12 @@ class FanRemap {
   // strongest of the K cells that has an echo wins, else the nearest cell. K = 0 also holds the
   // pixels whose one cell is their nearest (the answer either way), so they are mere copies.
   // Sector s owns records [contest_begin_[K][s], contest_begin_[K][s + 1]) of each K, in row
-  // order. Pixels with more than kMaxContest cells (near the apex, where a pixel spans many
-  // beams) have records of their own in overflow_, {pixel, nearest cell, count, its cells in cell
-  // order}; sector s owns overflow_[overflow_begin_[s] .. overflow_begin_[s + 1]).
-  // reach_[K][i] is the highest bin among the cells (and nearest cell) of record i of
-  // contests_[K] and of the records after it in its sector: it only falls along a sector's
-  // records (they run from far range to the apex), so the records that read only bins below a
+  // order, but for the copies: theirs are in cell order (beam by beam, from the far end), so
+  // their reads stream along the beams' rows. Pixels with more than kMaxContest cells (near the apex, where a pixel
+  // spans many beams) have records of their own in overflow_, {pixel, nearest cell, count, its cells in cell order};
+  // sector s owns overflow_[overflow_begin_[s] .. overflow_begin_[s + 1]). For K > 0, reach_[K][i] is the highest bin
+  // among the cells (and nearest cell) of record i of contests_[K] and of the records after it in its sector: it only
+  // falls along a sector's records (they run from far range to the apex), so the records that read only bins below a
   // given one are a suffix, found by bisection. Overflow records carry theirs in the record.
   // Every record of sector s reads cells of beams [sector_beams_[2s], sector_beams_[2s + 1]].
   static constexpr int kMaxContest = 4;
