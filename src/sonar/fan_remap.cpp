@@ -19,9 +19,9 @@ namespace {
 // from best_key 0). Selects, not branches: which cell wins is unpredictable.
 inline void contest(int32_t cell, const uint32_t* __restrict key, int32_t& best, uint32_t& best_key) {
   const uint32_t k = key[cell];
-  const bool take = k > best_key;
-  best_key = take ? k : best_key;
-  best = take ? cell : best;
+  const int32_t take = -int32_t(k > best_key);  // all ones or 0
+  best_key = std::max(k, best_key);
+  best = (cell & take) | (best & ~take);
 }
 
 uint64_t nextId() {
