@@ -16,7 +16,8 @@ namespace {
 
 // One step of a pixel's ground-truth contest: `cell` wins if it has an echo (an instance) and is
 // stronger than the best so far, which its contest key says in one load (see contestKey; start
-// from best_key 0). Selects, not branches: which cell wins is unpredictable.
+// from best_key 0). Selects, not branches, as which cell wins is unpredictable: masks, as GCC made
+// the ternaries of a two-cell contest's second step a branch.
 inline void contest(int32_t cell, const uint32_t* __restrict key, int32_t& best, uint32_t& best_key) {
   const uint32_t k = key[cell];
   const int32_t take = -int32_t(k > best_key);  // all ones or 0
