@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
@@ -20,6 +21,8 @@ namespace {
 
 constexpr int kPacket = 16;
 constexpr int kSectorBeams = 16;  // beams per unit of work
+
+std::atomic<bool> scalar_hit_table{false};  // SonarRenderer::setScalarHitTableForTesting
 
 // 16 floats in one (GCC/Clang) vector: one AVX-512 register, two AVX ones.
 using Vec16 = float __attribute__((vector_size(64)));
@@ -55,15 +58,15 @@ struct HitTable {
   AlignedVector<int32_t> ray, geom;  // [hit] its ray, and geometry
   AlignedVector<float> t, nx, ny, nz, dx, dy, dz, px, py, pz, sx, sy, nd, cos_i;
   AlignedVector<float> weight, elx, ely, elz, azx, azy;  // the hit's ray's, from the ray table
-  AlignedVector<int32_t> textured;  // -1 textured surface (seabed), 0 not
+  AlignedVector<int32_t> textured;                       // -1 textured surface (seabed), 0 not
   AlignedVector<float> reflectivity, specular, inv_two_s2, lobe;
   AlignedVector<uint16_t> instance;
   AlignedVector<float> energy, lo, hi;  // echo energy and range footprint
   AlignedVector<uint32_t> key;          // speckle key
   void resize(size_t rays) {
-    for (auto* v : {&ray_t, &t,  &nx, &ny,    &nz,           &dx,       &dy,         &dz,   &px,     &py, &pz,
-                    &sx,    &sy, &nd, &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy, &lo, &hi,
-                    &weight, &elx, &ely, &elz, &azx, &azy})
+    for (auto* v : {&ray_t, &t,  &nx,     &ny,  &nz,    &dx,           &dy,       &dz,         &px,   &py,
+                    &pz,    &sx, &sy,     &nd,  &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy,
+                    &lo,    &hi, &weight, &elx, &ely,   &elz,          &azx,      &azy})
       v->resize(rays);
     for (auto* v : {&ray_geom, &ray, &geom, &textured}) v->resize(rays);
     instance.resize(rays);
@@ -93,7 +96,9 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
 
   // Ray table. Sub-beam rays tile the beam's azimuth extent; elevation rays tile the aperture.
   const size_t n = size_t(B) * rays_per_beam_;
-  for (auto* v : {&dir_x_, &dir_y_, &dir_z_, &ray_weight_, &el_x_, &el_y_, &el_z_, &az_x_, &az_y_}) v->resize(n);
+  for (auto* v : {&dir_x_, &dir_y_, &el_x_, &el_y_}) v->resize(n);
+  for (auto* v : {&dir_z_, &el_z_, &ray_weight_}) v->resize(size_t(rays_per_beam_));
+  for (auto* v : {&az_x_, &az_y_}) v->resize(size_t(B) * S);
   beam_dtheta_.resize(size_t(B));
   const double ap = config_.vertical_aperture_rad;
   dphi_ = float(ap / E);
@@ -112,19 +117,19 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
       const double theta = bearings_[size_t(b)] + ((s + 0.5) / S - 0.5) * width;
       for (int k = 0; k < E; ++k) {
         const double phi = -ap / 2 + (k + 0.5) * ap / E;
-        const size_t i = size_t(b) * rays_per_beam_ + size_t(s) * E + k;
+        const size_t r = size_t(s) * E + k, i = size_t(b) * rays_per_beam_ + r;
         dir_x_[i] = float(std::cos(phi) * std::cos(theta));
         dir_y_[i] = float(std::cos(phi) * std::sin(theta));
-        dir_z_[i] = float(std::sin(phi));
+        dir_z_[r] = float(std::sin(phi));
         el_x_[i] = float(-std::sin(phi) * std::cos(theta));
         el_y_[i] = float(-std::sin(phi) * std::sin(theta));
-        el_z_[i] = float(std::cos(phi));
-        az_x_[i] = float(-std::sin(theta));
-        az_y_[i] = float(std::cos(theta));
+        el_z_[r] = float(std::cos(phi));
         const double one_way = config_.imaging.elevation_pattern ? aperturePattern(phi, ap) : 1.0;
         // Normalised so the result does not depend on the number of rays: 64 rays of weight 1.
-        ray_weight_[i] = float(one_way * one_way * 64.0 / (E * S));
+        ray_weight_[r] = float(one_way * one_way * 64.0 / (E * S));
       }
+      az_x_[size_t(b) * S + size_t(s)] = float(-std::sin(theta));
+      az_y_[size_t(b) * S + size_t(s)] = float(std::cos(theta));
     }
   }
 
@@ -182,9 +187,12 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   pipeline_ = StagePipeline(sectors, std::move(reads));
 }
 
+void SonarRenderer::setScalarHitTableForTesting(bool on) {
+  scalar_hit_table.store(on);
+}
+
 template <typename PacketFn>
-void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o,
-                             PacketFn&& on_packet) const {
+void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, PacketFn&& on_packet) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -208,7 +216,7 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   }
   const float* __restrict sxs = dir_x_.data() + base;
   const float* __restrict sys = dir_y_.data() + base;
-  const float* __restrict szs = dir_z_.data() + base;
+  const float* __restrict szs = dir_z_.data();
   for (int r0 = 0; r0 < rays_per_beam_; r0 += kPacket) {
     const int count = std::min(kPacket, rays_per_beam_ - r0);
     // The packet's directions in the sonar frame (the last lanes of a partial packet repeat its
@@ -299,7 +307,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const float half_c = std::cos(0.5f * dphi_), half_s = std::sin(0.5f * dphi_);
   const SeabedTexture& texture = scene_.seabedTexture();
   const size_t base = size_t(beam) * rays_per_beam_;
-  const int E = config_.elevation_rays;
+  const int E = config_.elevation_rays, S = config_.subbeam_rays;
 
   // Pass 1: shade every hit of the beam in range, in ray order, in the per-thread hit table:
   // first the raw hits, then the seabed slopes of all of them (independent lookups into a
@@ -308,78 +316,88 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   // surface are kept too: they bound the neighbours' footprints.
   thread_local HitTable ht;
   ht.resize(size_t(rays_per_beam_) + kPacket);
+  [[maybe_unused]] const bool scalar_hits = scalar_hit_table.load(std::memory_order_relaxed);
   int n_hits = 0;
   castBeam(beam, R, o, [&](int r0, int count, const RTCRayHit16& rh) {
     const int j0 = n_hits;
     int32_t* __restrict ray_geom = ht.ray_geom.data() + r0;
     float* __restrict ray_t = ht.ray_t.data() + r0;
 #if defined(__AVX512F__)
-    // On vectors: every lane's distance and surface by ray (a miss keeps tfar and the invalid
-    // id, -1), and the hits in range appended in ray order by compressing the lanes (the table
-    // has kPacket spare entries for the whole-vector stores).
-    const __mmask16 lanes = _cvtu32_mask16((1U << count) - 1U);
-    const __m512i geom = _mm512_loadu_si512(rh.hit.geomID);
-    const __m512 t = _mm512_loadu_ps(rh.ray.tfar);
-    _mm512_mask_storeu_ps(ray_t, lanes, t);
-    _mm512_mask_storeu_epi32(ray_geom, lanes, geom);
-    const __mmask16 hit = _mm512_mask_cmpneq_epi32_mask(lanes, geom, _mm512_set1_epi32(-1));
-    const __mmask16 in = _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(hit, t, _mm512_set1_ps(rmin), _CMP_GE_OQ),
-                                                 t, _mm512_set1_ps(rmax), _CMP_LT_OQ);
-    const auto put = [&](AlignedVector<float>& v, __m512 x) {
-      _mm512_storeu_ps(v.data() + j0, _mm512_maskz_compress_ps(in, x));
-    };
-    const auto puti = [&](AlignedVector<int32_t>& v, __m512i x) {
-      _mm512_storeu_si512(v.data() + j0, _mm512_maskz_compress_epi32(in, x));
-    };
-    const __m512 dxv = _mm512_loadu_ps(rh.ray.dir_x), dyv = _mm512_loadu_ps(rh.ray.dir_y),
-                 dzv = _mm512_loadu_ps(rh.ray.dir_z);
-    puti(ht.ray, _mm512_add_epi32(_mm512_set1_epi32(r0), _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,
-                                                                           12, 13, 14, 15)));
-    puti(ht.geom, geom);
-    put(ht.t, t);
-    put(ht.nx, _mm512_loadu_ps(rh.hit.Ng_x));
-    put(ht.ny, _mm512_loadu_ps(rh.hit.Ng_y));
-    put(ht.nz, _mm512_loadu_ps(rh.hit.Ng_z));
-    put(ht.dx, dxv);
-    put(ht.dy, dyv);
-    put(ht.dz, dzv);
-    // o + t d fused, in both paths (so they agree whatever the compiler's contraction setting).
-    put(ht.px, _mm512_fmadd_ps(t, dxv, _mm512_set1_ps(o.x())));
-    put(ht.py, _mm512_fmadd_ps(t, dyv, _mm512_set1_ps(o.y())));
-    put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
-    // The rays' table entries, by hit: the shading then loads them as vectors (by ray, each was
-    // a gather, as costly for a lane off as on, and a beam's 20-odd hits fill one and a half).
-    const auto ray_field = [&](AlignedVector<float>& v, const AlignedVector<float>& table) {
-      put(v, _mm512_maskz_loadu_ps(lanes, table.data() + base + size_t(r0)));
-    };
-    ray_field(ht.weight, ray_weight_);
-    ray_field(ht.elx, el_x_);
-    ray_field(ht.ely, el_y_);
-    ray_field(ht.elz, el_z_);
-    ray_field(ht.azx, az_x_);
-    ray_field(ht.azy, az_y_);
-    n_hits += __builtin_popcount(unsigned(in));
-#else
-    for (int l = 0; l < count; ++l) {
-      ray_t[l] = rh.ray.tfar[l];
-      ray_geom[l] = int32_t(rh.hit.geomID[l]);
-      if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
-      const float t = rh.ray.tfar[l];
-      if (!(t >= rmin && t < rmax)) continue;  // as the vector path's ordered comparisons
-      const size_t j = size_t(n_hits++);
-      ht.ray[j] = r0 + l;
-      ht.geom[j] = int32_t(rh.hit.geomID[l]);
-      ht.t[j] = t;
-      ht.nx[j] = rh.hit.Ng_x[l], ht.ny[j] = rh.hit.Ng_y[l], ht.nz[j] = rh.hit.Ng_z[l];
-      const float dx = rh.ray.dir_x[l], dy = rh.ray.dir_y[l], dz = rh.ray.dir_z[l];
-      ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
-      ht.px[j] = std::fma(t, dx, o.x()), ht.py[j] = std::fma(t, dy, o.y()), ht.pz[j] = std::fma(t, dz, o.z());
-      const size_t i = base + size_t(r0 + l);
-      ht.weight[j] = ray_weight_[i];
-      ht.elx[j] = el_x_[i], ht.ely[j] = el_y_[i], ht.elz[j] = el_z_[i];
-      ht.azx[j] = az_x_[i], ht.azy[j] = az_y_[i];
-    }
+    if (!scalar_hits) {
+      // On vectors: every lane's distance and surface by ray (a miss keeps tfar and the invalid
+      // id, -1), and the hits in range appended in ray order by compressing the lanes (the table
+      // has kPacket spare entries for the whole-vector stores).
+      const __mmask16 lanes = _cvtu32_mask16((1U << count) - 1U);
+      const __m512i geom = _mm512_loadu_si512(rh.hit.geomID);
+      const __m512 t = _mm512_loadu_ps(rh.ray.tfar);
+      _mm512_mask_storeu_ps(ray_t, lanes, t);
+      _mm512_mask_storeu_epi32(ray_geom, lanes, geom);
+      const __mmask16 hit = _mm512_mask_cmpneq_epi32_mask(lanes, geom, _mm512_set1_epi32(-1));
+      const __mmask16 in = _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(hit, t, _mm512_set1_ps(rmin), _CMP_GE_OQ), t,
+                                                   _mm512_set1_ps(rmax), _CMP_LT_OQ);
+      const auto put = [&](AlignedVector<float>& v, __m512 x) {
+        _mm512_storeu_ps(v.data() + j0, _mm512_maskz_compress_ps(in, x));
+      };
+      const auto puti = [&](AlignedVector<int32_t>& v, __m512i x) {
+        _mm512_storeu_si512(v.data() + j0, _mm512_maskz_compress_epi32(in, x));
+      };
+      const __m512 dxv = _mm512_loadu_ps(rh.ray.dir_x), dyv = _mm512_loadu_ps(rh.ray.dir_y),
+                   dzv = _mm512_loadu_ps(rh.ray.dir_z);
+      puti(ht.ray, _mm512_add_epi32(_mm512_set1_epi32(r0),
+                                    _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)));
+      puti(ht.geom, geom);
+      put(ht.t, t);
+      put(ht.nx, _mm512_loadu_ps(rh.hit.Ng_x));
+      put(ht.ny, _mm512_loadu_ps(rh.hit.Ng_y));
+      put(ht.nz, _mm512_loadu_ps(rh.hit.Ng_z));
+      put(ht.dx, dxv);
+      put(ht.dy, dyv);
+      put(ht.dz, dzv);
+      // o + t d fused, in both paths (so they agree whatever the compiler's contraction setting).
+      put(ht.px, _mm512_fmadd_ps(t, dxv, _mm512_set1_ps(o.x())));
+      put(ht.py, _mm512_fmadd_ps(t, dyv, _mm512_set1_ps(o.y())));
+      put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
+      // The rays' table entries, by hit: the shading then loads them as vectors (by ray, each was
+      // a gather, as costly for a lane off as on, and a beam's 20-odd hits fill one and a half).
+      const auto ray_field = [&](AlignedVector<float>& v, const float* table) {
+        put(v, _mm512_maskz_loadu_ps(lanes, table + r0));
+      };
+      ray_field(ht.elx, el_x_.data() + base);
+      ray_field(ht.ely, el_y_.data() + base);
+      ray_field(ht.weight, ray_weight_.data());
+      ray_field(ht.elz, el_z_.data());
+      if (S == 1) {  // one azimuth tangent for the beam
+        put(ht.azx, _mm512_set1_ps(az_x_[size_t(beam)]));
+        put(ht.azy, _mm512_set1_ps(az_y_[size_t(beam)]));
+      } else {  // each lane's sub-beam's
+        alignas(64) int32_t subs[kPacket];
+        for (int l = 0; l < kPacket; ++l) subs[l] = beam * S + std::min(r0 + l, rays_per_beam_ - 1) / E;
+        const __m512i sub = _mm512_load_si512(subs);
+        put(ht.azx, _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, sub, az_x_.data(), 4));
+        put(ht.azy, _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, sub, az_y_.data(), 4));
+      }
+      n_hits += __builtin_popcount(unsigned(in));
+    } else
 #endif
+      for (int l = 0; l < count; ++l) {
+        ray_t[l] = rh.ray.tfar[l];
+        ray_geom[l] = int32_t(rh.hit.geomID[l]);
+        if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+        const float t = rh.ray.tfar[l];
+        if (!(t >= rmin && t < rmax)) continue;  // as the vector path's ordered comparisons
+        const size_t j = size_t(n_hits++);
+        ht.ray[j] = r0 + l;
+        ht.geom[j] = int32_t(rh.hit.geomID[l]);
+        ht.t[j] = t;
+        ht.nx[j] = rh.hit.Ng_x[l], ht.ny[j] = rh.hit.Ng_y[l], ht.nz[j] = rh.hit.Ng_z[l];
+        const float dx = rh.ray.dir_x[l], dy = rh.ray.dir_y[l], dz = rh.ray.dir_z[l];
+        ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
+        ht.px[j] = std::fma(t, dx, o.x()), ht.py[j] = std::fma(t, dy, o.y()), ht.pz[j] = std::fma(t, dz, o.z());
+        const size_t r = size_t(r0 + l), i = base + r, sub = size_t(beam) * S + r / size_t(E);
+        ht.weight[j] = ray_weight_[r];
+        ht.elx[j] = el_x_[i], ht.ely[j] = el_y_[i], ht.elz[j] = el_z_[r];
+        ht.azx[j] = az_x_[sub], ht.azy[j] = az_y_[sub];
+      }
     // The surfaces' properties.
     for (int j = j0; j < n_hits; ++j) {
       const SurfaceInfo& surf = scene_.surface(unsigned(ht.geom[size_t(j)]));
@@ -643,10 +661,10 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
   // +0 terms is +0, and x + 0 = x - 0 = x). Below the seabed's first return most of a beam is
   // empty water.
   struct Beam {
-    int tap_begin = 0, tap_end = 0;  // its main-lobe taps in `taps`
-    int tap_lo = 0, tap_hi = 0;      // bins outside which all its taps' rows are 0
-    const float* add = nullptr;      // the row entering the window at this beam (or null)
-    const float* sub = nullptr;      // the row leaving it (or null)
+    int tap_begin = 0, tap_end = 0;                      // its main-lobe taps in `taps`
+    int tap_lo = 0, tap_hi = 0;                          // bins outside which all its taps' rows are 0
+    const float* add = nullptr;                          // the row entering the window at this beam (or null)
+    const float* sub = nullptr;                          // the row leaving it (or null)
     int add_lo = 0, add_hi = 0, sub_lo = 0, sub_hi = 0;  // their echo extents
     uint32_t noise_stream = 0;
   };

@@ -561,12 +561,14 @@ TEST(Renderer, PartialPacketsCastExactlyTheirRays) {
         for (int k = 0; k < elevation; ++k) {
           const double theta = bearings[b] + ((s + 0.5) / subbeam - 0.5) * width;
           const double phi = -c.vertical_aperture_rad / 2 + (k + 0.5) * c.vertical_aperture_rad / elevation;
-          const Vector3 d = X.linear() * Vector3(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta),
-                                                 std::sin(phi));
+          const Vector3 d =
+              X.linear() * Vector3(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta), std::sin(phi));
           if (d.z() >= 0.0) continue;
           const double t = (X.translation().z() + kDepth) / -d.z();
-          if (std::abs(t - c.max_range_m) < 0.05) ++borderline;
-          else if (t < c.max_range_m) ++expected;
+          if (std::abs(t - c.max_range_m) < 0.05)
+            ++borderline;
+          else if (t < c.max_range_m)
+            ++expected;
         }
     }
     const long hits = r.castOnly(X);
@@ -584,6 +586,31 @@ TEST(Renderer, PartialPacketsCastExactlyTheirRays) {
     r.render(X, 1, 0, two);
     EXPECT_EQ(one.polar_u8, two.polar_u8);
     EXPECT_GT(std::count(one.polar_instance.begin(), one.polar_instance.end(), kSeabedInstance), 0);
+  }
+}
+
+// The hit table filled on vectors (AVX-512: lanes compressed, the rays' table fields loaded by
+// packet, sub-beam tangents gathered) equals the hit-by-hit definition, bit for bit in every
+// output, with the footprint's azimuth term on (a rolled sonar, so the rays' azimuth tangents
+// are not level on the seabed) and packets that span sub-beams (20 = 16 + 4; 10 x 3 and 24 x 2
+// rays, whose packets start mid sub-beam).
+TEST(Renderer, VectorHitTableEqualsItsScalarDefinition) {
+  const Scene scene = testScene(true, 8.0, 1.0);
+  const RayScene rays(scene);
+  for (const auto& [elevation, subbeam] : {std::pair{64, 1}, std::pair{20, 1}, std::pair{10, 3}, std::pair{24, 2}}) {
+    SonarConfig c;
+    c.elevation_rays = elevation;
+    c.subbeam_rays = subbeam;
+    c.mount_roll_rad = degToRad(12.0);
+    ASSERT_TRUE(c.imaging.footprint_spreading);
+    const SonarRenderer r(rays, c, scene.description.water, kDepth);
+    SonarFrame vector, scalar;
+    r.render(sonarPose(c), 3, 1, vector);
+    SonarRenderer::setScalarHitTableForTesting(true);
+    r.render(sonarPose(c), 3, 1, scalar);
+    SonarRenderer::setScalarHitTableForTesting(false);
+    EXPECT_TRUE(sameFrame(vector, scalar)) << elevation << " x " << subbeam;
+    EXPECT_GT(std::count(vector.polar_instance.begin(), vector.polar_instance.end(), assetInstance(0)), 0);
   }
 }
 

@@ -44,6 +44,10 @@ class SonarRenderer {
   /// image formation. Returns the number of hits (so the work cannot be optimised away).
   long castOnly(const Isometry3& X_MS) const;
 
+  /// For tests of the vector path that fills each beam's hit table (AVX-512): while on, every
+  /// renderer fills it hit by hit instead, the definition the vector path must equal.
+  static void setScalarHitTableForTesting(bool on);
+
   /// Bilinear fan image of the linear intensity of `frame` (into frame.fan_intensity).
   void formFanIntensity(SonarFrame& frame) const;
 
@@ -70,14 +74,17 @@ class SonarRenderer {
   int rays_per_beam_{0};
   double absorption_db_per_m_{0.0};
 
-  // Ray table, [beam][ray] with ray = sub * elevation_rays + k; directions in S. On cache lines,
-  // like the per-bin tables: a packet's 16 rays are one line of each.
-  AlignedVector<float> dir_x_, dir_y_, dir_z_;
-  AlignedVector<float> ray_weight_;          // elevation pattern x solid angle share
-  AlignedVector<float> el_x_, el_y_, el_z_;  // unit elevation tangent, for the range footprint
-  AlignedVector<float> az_x_, az_y_;         // unit azimuth tangent (z = 0)
-  std::vector<float> beam_dtheta_;           // [rad] azimuth extent of one sub-beam ray per beam
-  float dphi_{0.0f};                         // [rad] elevation extent of one ray
+  // Ray table; directions in S. A beam's rays are ray = sub * elevation_rays + k. What depends
+  // on both the beam and the ray is [beam][ray]; what depends on the ray's elevation alone is
+  // [ray], the same for every beam (so it stays in L1 instead of streaming through the cache
+  // with every frame); what depends on the beam and sub-beam alone is [beam][sub]. On cache
+  // lines, like the per-bin tables: a packet's 16 rays are one line of each.
+  AlignedVector<float> dir_x_, dir_y_, el_x_, el_y_;  // [beam][ray]; el: unit elevation tangent
+  AlignedVector<float> dir_z_, el_z_;                 // [ray]
+  AlignedVector<float> ray_weight_;                   // [ray] elevation pattern x solid angle share
+  AlignedVector<float> az_x_, az_y_;                  // [beam][sub] unit azimuth tangent (z = 0)
+  std::vector<float> beam_dtheta_;                    // [rad] azimuth extent of one sub-beam ray per beam
+  float dphi_{0.0f};                                  // [rad] elevation extent of one ray
 
   AlignedVector<float> loss_;  // per bin: spreading and absorption (1 when off)
   AlignedVector<float> tvg_;   // per bin: time-varied gain (1 when off, 0 below min range)
