@@ -94,14 +94,11 @@ void StagePipeline::run(const std::function<void(int, int)>& stage, int threads,
     }
     if (block < 0) return;
     const auto blockBegin = [&](int b) { return int(long(b) * n / T); };
-    std::vector<int> order;
-    order.reserve(size_t(n));
-    using Clock = std::chrono::steady_clock;
-    for (int k = 0; k < K && !failed.load(std::memory_order_relaxed); ++k) {
-      // This block in the stage's direction, then the other blocks, nearest first, each from the
-      // end its owner comes to last.
-      const bool ascending = k % 2 == 0;
-      order.clear();
+    // This block ascending (or descending), then the other blocks, nearest first, each from the
+    // end its owner comes to last.
+    const auto unitOrder = [&](bool ascending) {
+      std::vector<int> order;
+      order.reserve(size_t(n));
       for (int d = 0; d < T; ++d) {
         for (int side = 0; side < (d == 0 ? 1 : 2); ++side) {
           const int b = side == 0 ? block + d : block - d;
@@ -111,44 +108,68 @@ void StagePipeline::run(const std::function<void(int, int)>& stage, int threads,
           for (int i = 0; i < hi - lo; ++i) order.push_back(up ? lo + i : hi - 1 - i);
         }
       }
-      const Clock::time_point start = Clock::now();
-      size_t first_open = 0;  // order[0 .. first_open) are all claimed
-      int spins = 0;
+      return order;
+    };
+    using Clock = std::chrono::steady_clock;
+    // Runs stages [k_first, k_last] of the units in `order`, whose first `own` are this block's:
+    // each time the first free and ready unit of the latest stage that has one, in this block
+    // if it can (and only then in the others), until every unit is claimed. The time up to each
+    // unit (running it, and waiting for it) counts to its stage, the wait at the end to the last
+    // stage run.
+    const auto runStages = [&](int k_first, int k_last, const std::vector<int>& order, size_t own) {
+      // Per stage and part of `order` (this block, the others), the first entry not all claimed.
+      std::vector<size_t> first_open;
+      for (int k = 0; k < K; ++k) first_open.insert(first_open.end(), {0, own});
+      Clock::time_point mark = Clock::now();
+      int last_run = k_last, spins = 0;
       for (;;) {
         bool waiting = false, ran = false;
-        for (size_t i = first_open; i < order.size() && !ran; ++i) {
-          const int u = order[i];
-          std::atomic<uint8_t>& s = state[size_t(k) * size_t(n) + size_t(u)];
-          if (s.load(std::memory_order_relaxed) != kFree) {
-            if (i == first_open) ++first_open;
-            continue;
+        for (int part = 0; part < 2 && !ran; ++part) {
+          const size_t end = part == 0 ? own : order.size();
+          for (int k = k_last; k >= k_first && !ran; --k) {
+            size_t& open = first_open[2 * size_t(k) + size_t(part)];
+            for (size_t i = open; i < end && !ran; ++i) {
+              const int u = order[i];
+              std::atomic<uint8_t>& s = state[size_t(k) * size_t(n) + size_t(u)];
+              if (s.load(std::memory_order_relaxed) != kFree) {
+                if (i == open) ++open;
+                continue;
+              }
+              if (!ready(k, u)) {
+                waiting = true;
+                continue;
+              }
+              uint8_t expected = kFree;
+              if (!s.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
+                if (i == open) ++open;
+                continue;
+              }
+              try {
+                stage(k, u);
+                s.store(kDone, std::memory_order_release);
+              } catch (...) {  // the unit stays claimed: nothing that reads it runs
+                const std::lock_guard<std::mutex> lock(error_mutex);
+                if (!error) error = std::current_exception();
+                failed.store(true, std::memory_order_relaxed);
+              }
+              const Clock::time_point now = Clock::now();
+              spent[size_t(block) * size_t(K) + size_t(k)] += std::chrono::duration<double>(now - mark).count();
+              mark = now;
+              took_part[size_t(block)] = 1;
+              last_run = k;
+              ran = true;
+              spins = 0;
+            }
           }
-          if (!ready(k, u)) {
-            waiting = true;
-            continue;
-          }
-          uint8_t expected = kFree;
-          if (!s.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
-            if (i == first_open) ++first_open;
-            continue;
-          }
-          try {
-            stage(k, u);
-            s.store(kDone, std::memory_order_release);
-          } catch (...) {  // the unit stays claimed: nothing that reads it runs
-            const std::lock_guard<std::mutex> lock(error_mutex);
-            if (!error) error = std::current_exception();
-            failed.store(true, std::memory_order_relaxed);
-          }
-          took_part[size_t(block)] = 1;
-          ran = true;
-          spins = 0;
         }
         if (failed.load(std::memory_order_relaxed) || (!ran && !waiting)) break;
         if (!ran) pause(spins);
       }
-      spent[size_t(block) * size_t(K) + size_t(k)] += std::chrono::duration<double>(Clock::now() - start).count();
-    }
+      spent[size_t(block) * size_t(K) + size_t(last_run)] += std::chrono::duration<double>(Clock::now() - mark).count();
+    };
+    const size_t own = size_t(blockBegin(block + 1) - blockBegin(block));
+    runStages(0, 0, unitOrder(true), own);
+    if (K > 1 && !failed.load(std::memory_order_relaxed)) runStages(1, K - 1, unitOrder(false), own);
   };
   if (eager_schedule.load()) {
     // Latest stage first: after every unit, the first ready unit of the highest stage that has

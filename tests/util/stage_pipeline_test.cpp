@@ -31,13 +31,14 @@ Reads windows(int units, std::vector<int> widths) {
 }
 
 // Runs `pipeline` on `threads` threads and checks every call: each (stage, unit) once, and only
-// when what it reads is done. Returns the number of calls that started before all of the
-// previous stage was done (stages overlapping).
-int checkedRun(const StagePipeline& pipeline, const Reads& reads, int threads) {
+// when what it reads is done. Returns, per stage, the number of calls that started before all
+// of the previous stage was done (stages overlapping).
+std::vector<int> checkedRun(const StagePipeline& pipeline, const Reads& reads, int threads) {
   const int n = pipeline.units(), K = pipeline.stages();
   std::unique_ptr<std::atomic<int>[]> calls(new std::atomic<int>[size_t(n * K)]());
   std::unique_ptr<std::atomic<bool>[]> done(new std::atomic<bool>[size_t(n * K)]());
-  std::atomic<int> early{0}, violations{0};
+  std::unique_ptr<std::atomic<int>[]> early(new std::atomic<int>[size_t(K)]());
+  std::atomic<int> violations{0};
   tbb::task_arena arena(threads);
   arena.execute([&] {
     pipeline.run(
@@ -49,7 +50,7 @@ int checkedRun(const StagePipeline& pipeline, const Reads& reads, int threads) {
               if (!done[size_t((k - 1) * n + v)].load()) violations.fetch_add(1);
             bool all = true;
             for (int v = 0; v < n; ++v) all = all && done[size_t((k - 1) * n + v)].load();
-            if (!all) early.fetch_add(1);
+            if (!all) early[size_t(k)].fetch_add(1);
           }
           // Some work, uneven across units, so threads drift apart.
           volatile double x = 0.0;
@@ -60,7 +61,9 @@ int checkedRun(const StagePipeline& pipeline, const Reads& reads, int threads) {
   });
   for (int i = 0; i < n * K; ++i) EXPECT_EQ(calls[size_t(i)].load(), 1) << "stage " << i / n << " unit " << i % n;
   EXPECT_EQ(violations.load(), 0);
-  return early.load();
+  std::vector<int> per_stage;
+  for (int k = 0; k < K; ++k) per_stage.push_back(early[size_t(k)].load());
+  return per_stage;
 }
 
 TEST(StagePipeline, RunsEveryStageOfEveryUnitOnceAfterWhatItReads) {
@@ -70,9 +73,12 @@ TEST(StagePipeline, RunsEveryStageOfEveryUnitOnceAfterWhatItReads) {
   EXPECT_EQ(pipeline.stages(), 3);
   for (const int threads : {1, 2, 3, 4, 8}) {
     SCOPED_TRACE(threads);
-    const int early = checkedRun(pipeline, reads, threads);
+    const std::vector<int> early = checkedRun(pipeline, reads, threads);
     if (threads == 1) {
-      EXPECT_EQ(early, 0);  // one thread: stage after stage
+      // One thread: the first stage over every unit, then the later ones depth first (the
+      // last stage of the top units before the middle stage of the bottom ones).
+      EXPECT_EQ(early[1], 0);
+      EXPECT_GT(early[2], 0);
     }
   }
 }
@@ -114,8 +120,8 @@ TEST(StagePipeline, HasNoBarrierBetweenStages) {
 TEST(StagePipeline, ReportsTimePerStage) {
   const StagePipeline pipeline(8, windows(8, {1}));
   double seconds[2] = {0.0, 0.0};
-  pipeline.run(
-      [](int k, int) { std::this_thread::sleep_for(std::chrono::microseconds(k == 0 ? 2000 : 200)); }, 2, seconds);
+  pipeline.run([](int k, int) { std::this_thread::sleep_for(std::chrono::microseconds(k == 0 ? 2000 : 200)); }, 2,
+               seconds);
   // 8 units of 2 ms over at most 2 threads: at least 8 ms of stage 0 per thread on average.
   EXPECT_GE(seconds[0], 0.008);
   EXPECT_GT(seconds[1], 0.0);
@@ -147,17 +153,17 @@ TEST(StagePipeline, EagerScheduleRunsEachUnitAsSoonAsItsReadsAreDone) {
   StagePipeline::setEagerScheduleForTesting(true);
   pipeline.run([&](int k, int u) { order.push_back({k, u}); }, 2, nullptr);
   StagePipeline::setEagerScheduleForTesting(false);
-  const std::vector<std::pair<int, int>> expected = {{0, 0}, {0, 1}, {1, 0}, {2, 0}, {0, 2}, {1, 1}, {2, 1},
-                                                     {0, 3}, {1, 2}, {2, 2}, {1, 3}, {2, 3}};
+  const std::vector<std::pair<int, int>> expected = {{0, 0}, {0, 1}, {1, 0}, {2, 0}, {0, 2}, {1, 1},
+                                                     {2, 1}, {0, 3}, {1, 2}, {2, 2}, {1, 3}, {2, 3}};
   EXPECT_EQ(order, expected);
 }
 
 TEST(StagePipeline, RejectsReadsThatDoNotFitTheUnits) {
   EXPECT_THROW(StagePipeline(0, {}), Error);
-  EXPECT_THROW(StagePipeline(4, Reads{{{0, 0}, {0, 1}}}), Error);                  // 2 entries for 4 units
-  EXPECT_THROW(StagePipeline(2, Reads{{{0, 0}, {1, 2}}}), Error);                  // unit 2 of 2
-  EXPECT_THROW(StagePipeline(2, Reads{{{-1, 0}, {0, 1}}}), Error);                 // unit -1
-  EXPECT_NO_THROW(StagePipeline(2, Reads{{{1, 0}, {0, 1}}}));                      // empty
+  EXPECT_THROW(StagePipeline(4, Reads{{{0, 0}, {0, 1}}}), Error);   // 2 entries for 4 units
+  EXPECT_THROW(StagePipeline(2, Reads{{{0, 0}, {1, 2}}}), Error);   // unit 2 of 2
+  EXPECT_THROW(StagePipeline(2, Reads{{{-1, 0}, {0, 1}}}), Error);  // unit -1
+  EXPECT_NO_THROW(StagePipeline(2, Reads{{{1, 0}, {0, 1}}}));       // empty
   const StagePipeline empty;
   int calls = 0;
   empty.run([&](int, int) { ++calls; }, 2, nullptr);

@@ -5,12 +5,15 @@
 // finishes a stage early goes on instead of waiting for the slowest.
 //
 // Each thread owns a block of consecutive units and runs every stage of its block, so the data
-// a unit's stages pass on stays in one core's cache. Within its block a thread takes the units
-// in ascending order in even stages and in descending order in odd ones: each stage starts
-// where the last ended, on the rows most recently written, and the units at a block's edges,
-// which wait on the neighbouring block, come when that block has done them. A thread with
-// nothing left in its block takes the units its owner would reach last; a unit whose inputs
-// are not ready yet is passed over for the next one that is.
+// a unit's stages pass on stays in one core's cache. A thread first runs the first stage over
+// its block in ascending order; then the later stages in descending order, depth first: each
+// time the latest stage that has a unit whose inputs are ready, so a unit's later stage follows
+// the stages it reads while their results are still in cache (the renderer's gather of a
+// sector right after the leakage of its neighbours: the frame 0.8 % faster than stage after
+// stage). The second part starts where the first ended, on the units most recently done, and
+// the units at a block's edges, which wait on the neighbouring block, come when that block has
+// done them. A thread with nothing left in its block takes the units its owner would reach
+// last; a unit whose inputs are not ready yet is passed over for the next one that is.
 //
 // Which thread runs which unit changes nothing but the timing: each (stage, unit) runs exactly
 // once, after the (stage - 1, unit) it reads.
@@ -33,7 +36,8 @@ class StagePipeline {
 
   /// Runs stage(k, unit) for every stage k and unit. `seconds`, if given, has one entry per
   /// stage and gets each stage's time added to it: the time the threads spent in the stage
-  /// (running it or waiting for its inputs), averaged over the threads that took part.
+  /// (running it, or waiting for the inputs of the unit they ran next), averaged over the
+  /// threads that took part.
   /// If a stage throws, the other threads stop at their next unit and the exception is
   /// rethrown here.
   void run(const std::function<void(int stage, int unit)>& stage, double* seconds = nullptr) const;
