@@ -377,7 +377,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
         put(ht.azy, _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, sub, az_y_.data(), 4));
       }
       n_hits += __builtin_popcount(unsigned(in));
-    } else
+    } else  // hit by hit: the definition the vector path must equal (and the path without AVX-512)
 #endif
       for (int l = 0; l < count; ++l) {
         ray_t[l] = rh.ray.tfar[l];
