@@ -46,7 +46,8 @@ class FanRemap {
   /// cell's neighbours reach into). Pixels outside the fan are written only if
   /// f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
-  /// sector's leading empty bins get 0 without their cells being read.
+  /// sector's leading empty bins get 0 without their cells being read (but for the copies, which
+  /// are read in cell order, whatever their bins).
   void gather(SonarFrame& f, int sector) const;
 
   /// Readies `f` for a gather of every sector that leaves it knowing where it is 0 for this fan
