@@ -566,9 +566,13 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const int k_begin = int(blo);
     k_lo = std::min(k_lo, k_begin);
     k_hi = std::max(k_hi, k_end);
-    // Whole vectors of 16 bins from k_begin (most footprints are a few bins: a scalar loop's
-    // vector body would rarely run). A bin past the footprint overlaps it by <= 0, clamped to
-    // 0: a zero deposit, which changes nothing. Selects, not branches, on the peak test.
+    // Whole vectors of 16 bins (most footprints are a few bins: a scalar loop's vector body
+    // would rarely run), at multiples of 16 from the row's start: the next hit's footprint
+    // mostly overlaps this one's, and a vector load that overlaps an earlier store only in part
+    // cannot take its data from the store, so it would wait for the store to retire (at equal
+    // offsets it does take it: frame -2 %). A bin outside the footprint overlaps it by <= 0,
+    // clamped to 0: a zero deposit, which changes nothing. Selects, not branches, on the peak
+    // test.
     const Vec16s instance = Vec16s{} + ht.instance[size_t(j)];
     const Vec16 t = Vec16{} + t_hit;
     const Vec16u key = Vec16u{} + ht.key[size_t(j)];
@@ -597,7 +601,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
         }
       }
     };
-    int b = k_begin;
+    int b = k_begin & ~15;
     for (; b < k_end && b + 16 <= bins_; b += 16) deposit(b, std::true_type{});
     if (b < k_end) deposit(b, std::false_type{});
   }
@@ -611,9 +615,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     for (int k = k_lo; k < k_hi; ++k)
       echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
   }
-  // The deposits wrote whole vectors from k_begin: up to 15 bins past k_hi (into the padding of
-  // the peak row; in the frame's rows they added 0 and kept the range and instance, so those
-  // stay 0 outside [k_lo, k_hi)).
+  // The deposits wrote whole vectors from k_begin rounded down to a multiple of 16: up to 15
+  // bins either side of [k_lo, k_hi) (past k_hi into the padding of the peak row). Outside
+  // [k_lo, k_hi) they added 0 and kept the peak, key, range and instance, so the frame's rows
+  // stay 0 there.
   dirty_lo = k_lo;
   dirty_hi = std::min(int(padded), k_hi + 15);
   f.echo_lo[size_t(beam)] = k_lo;
