@@ -263,7 +263,7 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
 }
 
 void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, uint64_t seed,
-                             uint64_t frame_index, SonarFrame& f) const {
+                             uint64_t frame_index, SonarFrame& f, float* __restrict sector_sum) const {
   const size_t row = size_t(beam) * bins_;
   // The beam's echo, instance and range are deposited straight into the frame's rows, which are
   // 0 outside the beam's echo extent of the last render (SonarFrame::polar_rows_known): only
@@ -607,14 +607,17 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   }
   // Speckle: one multiplicative variate per range cell, drawn from the key of the cell's
   // strongest scatterer and the cell index (vectorises; the cells' sums stay put for a static
-  // scene and decorrelate as the scatterers in them change). Applied in the row, before it is
-  // copied to the frame. Bins outside [k_lo, k_hi) hold no echo, and 0 times a variate stays 0.
+  // scene and decorrelate as the scatterers in them change). Bins outside [k_lo, k_hi) hold no
+  // echo, and 0 times a variate stays 0.
   if (im.speckle == SpeckleModel::kExponential) {
     for (int k = k_lo; k < k_hi; ++k) echo[k] *= exponentialFromBits(streamBits(keys[k], uint32_t(k)));
   } else if (im.speckle == SpeckleModel::kRayleigh) {  // unit-mean Rayleigh: sqrt(4/pi Exp(1))
     for (int k = k_lo; k < k_hi; ++k)
       echo[k] *= std::sqrt(1.2732395f * exponentialFromBits(streamBits(keys[k], uint32_t(k))));
   }
+  // The sector's sum, while the row is in L1 (outside [k_lo, k_hi) the row adds 0).
+  if (sector_sum)
+    for (int k = k_lo; k < k_hi; ++k) sector_sum[k] += echo[k];
   // The deposits wrote whole vectors from k_begin rounded down to a multiple of 16: up to 15
   // bins either side of [k_lo, k_hi) (past k_hi into the padding of the peak row). Outside
   // [k_lo, k_hi) they added 0 and kept the peak, key, range and instance, so the frame's rows
@@ -805,15 +808,10 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       [&](int stage, int s) {
         const int b0 = sector_begin_[size_t(s)], b1 = sector_begin_[size_t(s) + 1];
         if (stage == 0) {
-          for (int b = b0; b < b1; ++b) formBeam(b, R, o, seed, frame_index, f);
-          if (sidelobes) {  // the sector's echo summed over its beams, for the side-lobe windows
-            float* __restrict sum = &f.sector_sums[size_t(s) * bins_];
-            std::copy_n(&f.echo[size_t(b0) * bins_], bins_, sum);
-            for (int b = b0 + 1; b < b1; ++b) {
-              const float* __restrict src = &f.echo[size_t(b) * bins_];
-              for (int k = 0; k < bins_; ++k) sum[k] += src[k];
-            }
-          }
+          // The sector's echo summed over its beams (in beam order), for the side-lobe windows.
+          float* sum = sidelobes ? &f.sector_sums[size_t(s) * bins_] : nullptr;
+          if (sum) std::fill_n(sum, bins_, 0.0f);
+          for (int b = b0; b < b1; ++b) formBeam(b, R, o, seed, frame_index, f, sum);
         } else if (stage == 1) {
           leakAndCompress(b0, b1, seed, frame_index, f);
         } else {

@@ -62,8 +62,10 @@ class SonarRenderer {
   /// packet, the packet with its hits).
   template <typename PacketFn>
   void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, PacketFn&& on_packet) const;
+  /// Forms the beam's echo, instance and range rows in `f`, and adds its echo to `sector_sum`
+  /// (bins_ floats, its sector's sum over beams) unless that is null.
   void formBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, uint64_t seed,
-                uint64_t frame_index, SonarFrame& f) const;
+                uint64_t frame_index, SonarFrame& f, float* sector_sum) const;
   void leakAndCompress(int beam_begin, int beam_end, uint64_t seed, uint64_t frame_index, SonarFrame& f) const;
 
   const RayScene& scene_;
