@@ -289,18 +289,6 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   } else if (dirty_lo < dirty_hi) {
     std::fill_n(peak_row.begin() + dirty_lo, size_t(dirty_hi - dirty_lo), 0.0f);
   }
-  if (beam + 1 < config_.num_beams) {
-    // The next beam's rows over its last echo extent (what it clears and deposits in), fetched
-    // while Embree casts this beam: since the last frame they have left this core's cache, and
-    // a deposit that misses stalls the hits after it (frame -1.3 %).
-    const size_t next = row + size_t(bins_);
-    const int lo = f.echo_lo[size_t(beam) + 1], hi = f.echo_hi[size_t(beam) + 1];
-    if (lo < hi) {
-      prefetchForWrite(&f.echo[next + size_t(lo)], &f.echo[next + size_t(hi)]);
-      prefetchForWrite(&f.polar_instance[next + size_t(lo)], &f.polar_instance[next + size_t(hi)]);
-      prefetchForWrite(&f.polar_range[next + size_t(lo)], &f.polar_range[next + size_t(hi)]);
-    }
-  }
   float* __restrict echo = &f.echo[row];
   float* __restrict peak = peak_row.data();
   uint16_t* __restrict inst = &f.polar_instance[row];
@@ -829,7 +817,22 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
           // The sector's echo summed over its beams (in beam order), for the side-lobe windows.
           float* sum = sidelobes ? &f.sector_sums[size_t(s) * bins_] : nullptr;
           if (sum) std::fill_n(sum, bins_, 0.0f);
-          for (int b = b0; b < b1; ++b) formBeam(b, R, o, seed, frame_index, f, sum);
+          for (int b = b0; b < b1; ++b) {
+            // The next beam's rows over its last echo extent (what it clears and deposits in),
+            // fetched while Embree casts this beam: since the last frame they have left this
+            // core's cache, and a deposit that misses stalls the hits after it (frame -1.3 %).
+            // Only within the sector: another thread may be forming the next sector.
+            if (b + 1 < b1) {
+              const size_t next = size_t(b + 1) * bins_;
+              const int lo = f.echo_lo[size_t(b) + 1], hi = f.echo_hi[size_t(b) + 1];
+              if (lo < hi) {
+                prefetchForWrite(&f.echo[next + size_t(lo)], &f.echo[next + size_t(hi)]);
+                prefetchForWrite(&f.polar_instance[next + size_t(lo)], &f.polar_instance[next + size_t(hi)]);
+                prefetchForWrite(&f.polar_range[next + size_t(lo)], &f.polar_range[next + size_t(hi)]);
+              }
+            }
+            formBeam(b, R, o, seed, frame_index, f, sum);
+          }
         } else if (stage == 1) {
           leakAndCompress(b0, b1, seed, frame_index, f);
         } else {
