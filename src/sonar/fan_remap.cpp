@@ -308,6 +308,17 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   uint8_t* __restrict out = f.fan.data();
   // The sector's pixels have their records back to back, run after run.
   const int32_t first = display_runs_[size_t(run_begin)].record;
+  // As a run is placed, the lines of its ground truth are asked for (for writing), so the
+  // settle that follows finds them in cache. Its writes come first in a frame to those lines,
+  // which the rest of the last frame had pushed out; they were 85 % of the copies' time. Spread
+  // over the runs, the misses overlap the display's work (frame -1 %); asked for all at once
+  // at the gather's start, they made it slower.
+  const auto prefetchGroundTruth = [&](const Run& run) {
+    __builtin_prefetch(f.fan_instance.data() + run.pixel, 1, 3);
+    __builtin_prefetch(f.fan_instance.data() + run.pixel + run.count - 1, 1, 3);
+    __builtin_prefetch(f.fan_range.data() + run.pixel, 1, 3);
+    __builtin_prefetch(f.fan_range.data() + run.pixel + run.count - 1, 1, 3);
+  };
   const int32_t* __restrict cells = display_cell_.data() + first;
   const uint32_t* __restrict weights = display_weights_.data() + first;
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
@@ -360,6 +371,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   for (int32_t i = run_begin; i < run_end; ++i) {
     const Run run = display_runs_[size_t(i)];
     const uint8_t* from = values + (run.record - first);
+    prefetchGroundTruth(run);
     for (int j = 0; j < run.count; j += 16) {
       const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, run.count - j)) - 1U);
       _mm_mask_storeu_epi8(out + run.pixel + j, lanes, _mm_maskz_loadu_epi8(lanes, from + j));
@@ -369,6 +381,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   for (int32_t i = run_begin; i < run_end; ++i) {
     const Run run = display_runs_[size_t(i)];
     const int32_t r = run.record - first;
+    prefetchGroundTruth(run);
     for (int j = 0; j < run.count; ++j) out[run.pixel + j] = blend(pu8, cells[r + j], weights[r + j]);
   }
 #endif
