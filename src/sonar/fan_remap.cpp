@@ -10,6 +10,7 @@
 #endif
 
 #include "flsim/util/error.h"
+#include "flsim/util/prefetch.h"
 
 namespace flsim {
 namespace {
@@ -314,10 +315,8 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   // over the runs, the misses overlap the display's work (frame -1 %); asked for all at once
   // at the gather's start, they made it slower.
   const auto prefetchGroundTruth = [&](const Run& run) {
-    __builtin_prefetch(f.fan_instance.data() + run.pixel, 1, 3);
-    __builtin_prefetch(f.fan_instance.data() + run.pixel + run.count - 1, 1, 3);
-    __builtin_prefetch(f.fan_range.data() + run.pixel, 1, 3);
-    __builtin_prefetch(f.fan_range.data() + run.pixel + run.count - 1, 1, 3);
+    prefetchForWrite(f.fan_instance.data() + run.pixel, f.fan_instance.data() + run.pixel + run.count);
+    prefetchForWrite(f.fan_range.data() + run.pixel, f.fan_range.data() + run.pixel + run.count);
   };
   const int32_t* __restrict cells = display_cell_.data() + first;
   const uint32_t* __restrict weights = display_weights_.data() + first;

@@ -11,6 +11,7 @@
 
 #include "flsim/util/fast_math.h"
 #include "flsim/util/hash.h"
+#include "flsim/util/prefetch.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -48,12 +49,6 @@ V load(const T* p) {
 template <typename V, typename T>
 void store(T* p, const V& v) {
   std::memcpy(p, &v, sizeof v);
-}
-
-// Asks for the cache lines of [from, to) with the intent to write them.
-void prefetchForWrite(const void* from, const void* to) {
-  for (uintptr_t line = uintptr_t(from) & ~uintptr_t(63); line < uintptr_t(to); line += 64)
-    __builtin_prefetch(reinterpret_cast<const void*>(line), 1, 3);
 }
 
 // Scratch of formBeam: the beam's hits in [min range, max range) in ray order, a field to an
