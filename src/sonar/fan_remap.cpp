@@ -43,7 +43,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   wk_.assign(n, 0.0f);
   db_.assign(n, 0);
   dk_.assign(n, 0);
-  std::vector<uint32_t> packed(n, 0);
+  std::vector<uint32_t> weights(n, 0);  // compact: beam weight, bin weight << kWeightBits
   const int beams = int(bearings.size());
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) {
@@ -73,8 +73,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       const int bn = std::min(beams - 1, b0 + (fb >= 0.5 ? 1 : 0));
       const int kn = std::min(bins - 1, std::max(0, int(std::floor(s.range / bin_m))));
       nearest_[p] = bn * bins + kn;
-      packed[p] = uint32_t(std::lround(fb * 256.0)) | uint32_t(std::lround(fk * 256.0)) << kWeightBits |
-                  (db_[p] != 0 ? kNextBeam : 0U);
+      weights[p] = uint32_t(std::lround(fb * 256.0)) | uint32_t(std::lround(fk * 256.0)) << kWeightBits;
     }
 
   // Splat lists, grouped by pixel (counting sort keeps the cell order within a pixel).
@@ -195,10 +194,11 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
 
   // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
   display_begin_.assign(size_t(sectors) + 1, 0);
+  std::vector<int32_t> pixel_of;  // each record's pixel
   for (int s = 0; s < sectors; ++s) {
     // Each sector's records from a multiple of 16 on (after unused ones), so its vectors of 16
     // records are whole cache lines.
-    while (display_cell_.size() % 16 != 0) display_cell_.push_back(0), display_weights_.push_back(0);
+    while (pixel_of.size() % 16 != 0) pixel_of.push_back(-1);
     for (const int32_t p : by_sector[size_t(s)]) {
       const size_t q = size_t(p);
       if (cell_[q] < 0) continue;
@@ -207,13 +207,13 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       if (extend)
         ++display_runs_.back().count;
       else
-        display_runs_.push_back({p, 1, int32_t(display_cell_.size())});
-      display_cell_.push_back(cell_[q]);
-      display_weights_.push_back(packed[q]);
+        display_runs_.push_back({p, 1, int32_t(pixel_of.size())});
+      pixel_of.push_back(p);
     }
     display_begin_[size_t(s) + 1] = int32_t(display_runs_.size());
   }
-  // The beams each sector's gather reads: its ground-truth records' and its display corners'.
+  // The beams each sector's gather reads: its ground-truth records' and its display corners'
+  // (each corner with the next beam, where there is one).
   beams_read_.assign(2 * size_t(sectors), 0);
   display_beams_.assign(2 * size_t(sectors), 0);
   for (int s = 0; s < sectors; ++s) {
@@ -223,16 +223,35 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       const Run& last = display_runs_[size_t(display_begin_[size_t(s) + 1]) - 1];
       int corner_lo = beams, corner_hi = -1;
       for (int32_t i = display_runs_[size_t(display_begin_[size_t(s)])].record; i < last.record + last.count; ++i) {
-        const int b = display_cell_[size_t(i)] / bins;
+        const int b = cell_[size_t(pixel_of[size_t(i)])] / bins;
         corner_lo = std::min(corner_lo, b), corner_hi = std::max(corner_hi, b);
         lo = std::min(lo, b);
-        hi = std::max(hi, (display_weights_[size_t(i)] & kNextBeam) != 0 ? b + 1 : b);
+        hi = std::max(hi, std::min(b + 1, beams - 1));
       }
       display_beams_[2 * size_t(s)] = corner_lo;
       display_beams_[2 * size_t(s) + 1] = corner_hi;
     }
     beams_read_[2 * size_t(s)] = lo <= hi ? lo : 0;
     beams_read_[2 * size_t(s) + 1] = lo <= hi ? hi : -1;
+  }
+  // The display records: the weights, and the corner's offset from its sector's first corner
+  // cell, in the record where every sector's fits (else in display_cell_).
+  bool fits = true;
+  for (int s = 0; s < sectors; ++s)
+    fits = fits && size_t(display_beams_[2 * size_t(s) + 1] - display_beams_[2 * size_t(s)] + 1) * size_t(bins) <=
+                       size_t(kOffsetMask) + 1;
+  display_records_.assign(pixel_of.size(), 0);
+  if (!fits) display_cell_.assign(pixel_of.size(), 0);
+  for (int s = 0; s < sectors; ++s) {
+    if (display_begin_[size_t(s)] == display_begin_[size_t(s) + 1]) continue;
+    const Run& last = display_runs_[size_t(display_begin_[size_t(s) + 1]) - 1];
+    const int32_t base = display_beams_[2 * size_t(s)] * bins;
+    for (int32_t i = display_runs_[size_t(display_begin_[size_t(s)])].record; i < last.record + last.count; ++i) {
+      const size_t q = size_t(pixel_of[size_t(i)]);
+      const int32_t offset = cell_[q] - base;
+      display_records_[size_t(i)] = weights[q] << kOffsetBits | (fits ? uint32_t(offset) : 0U);
+      if (!fits) display_cell_[size_t(i)] = offset;
+    }
   }
 }
 
@@ -243,8 +262,6 @@ std::pair<int, int> FanRemap::beamsRead(int sector) const {
 void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
-  if (f.polar_u8.capacity() < f.polar_u8.size() + SonarFrame::kPolarU8Spare)
-    throw Error("fan remap: the frame was not sized by SonarFrame::resize (no spare capacity)");
   const bool knows_zeros = knowsZeros(f);
   const int32_t spans_end = outside_begin_[size_t(sector) + (knows_zeros ? 0 : 1)];
   for (int32_t i = outside_begin_[size_t(sector)]; i < spans_end; ++i) {
@@ -307,8 +324,6 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   if (run_begin == run_end) return;
   const uint8_t* __restrict pu8 = f.polar_u8.data();
   uint8_t* __restrict out = f.fan.data();
-  // The sector's pixels have their records back to back, run after run.
-  const int32_t first = display_runs_[size_t(run_begin)].record;
   // As a run is placed, the lines of its ground truth are asked for (for writing), so the
   // settle that follows finds them in cache. Its writes come first in a frame to those lines,
   // which the rest of the last frame had pushed out; they were 85 % of the copies' time. Spread
@@ -318,27 +333,12 @@ void FanRemap::display(SonarFrame& f, int sector) const {
     prefetchForWrite(f.fan_instance.data() + run.pixel, f.fan_instance.data() + run.pixel + run.count);
     prefetchForWrite(f.fan_range.data() + run.pixel, f.fan_range.data() + run.pixel + run.count);
   };
-  const int32_t* __restrict cells = display_cell_.data() + first;
-  const uint32_t* __restrict weights = display_weights_.data() + first;
-#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
-  // All of the sector's values first, 16 pixels to a vector, into a row of their own; then each
-  // run's from that row into the image. A run is 8 pixels on average (a sector's share of an
-  // image row), so blending run by run left half of every vector empty, and a gather costs
-  // the same for an empty lane as for a full one: the gathers were most of this loop's time.
-  // Per vector: the four corners of each pixel in one gather of 32-bit words from the sector's
-  // rows as beam pairs (word (b, k) holds cells (b, k) and (b + 1, k), so a word and the next
-  // are the corners), then blend() in 32-bit lanes. (From the bytes of polar_u8 it took two
-  // gathers, a cell and its bin neighbour in each beam: the pairs, built in L1, made the frame
-  // 4.5 % faster.)
-  const Run& last_run = display_runs_[size_t(run_end) - 1];
-  const int n = last_run.record + last_run.count - first;
-  thread_local AlignedVector<uint8_t> row;
-  if (row.size() < size_t(n) + 16) row.resize(size_t(n) + 16);
-  uint8_t* __restrict values = row.data();
+  // The sector's corner beams as beam pairs, in a row of their own: word (b, k) holds cells
+  // (b, k) and (b + 1, k) (0 for a beam past the last), so a word and the next hold a pixel's
+  // four corners. One spare word: the last cell's bin neighbour (weight 0) is read with it.
   const int beam_lo = display_beams_[2 * size_t(sector)], beam_hi = display_beams_[2 * size_t(sector) + 1];
   const int beams = f.beams;
   thread_local AlignedVector<uint16_t> pair_rows;
-  // One spare word: the last cell's bin neighbour (weight 0) is read with it.
   pair_rows.resize(size_t(beam_hi - beam_lo + 1) * size_t(bins_) + 1);
   uint16_t* __restrict pairs = pair_rows.data();
   for (int b = beam_lo; b <= beam_hi; ++b) {
@@ -352,20 +352,32 @@ void FanRemap::display(SonarFrame& f, int sector) const {
     }
   }
   pairs[pair_rows.size() - 1] = 0;
-  const int32_t cell_base = beam_lo * bins_;
-  using Vec16i = int32_t __attribute__((vector_size(64)));
+  // The sector's pixels have their records back to back, run after run.
+  const int32_t first = display_runs_[size_t(run_begin)].record;
+  const uint32_t* __restrict records = display_records_.data() + first;
+  const int32_t* __restrict cells = display_cell_.empty() ? nullptr : display_cell_.data() + first;
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+  // All of the sector's values first, 16 pixels to a vector, into a row of their own; then each
+  // run's from that row into the image. A run is 8 pixels on average (a sector's share of an
+  // image row), so blending run by run left half of every vector empty, and a gather costs
+  // the same for an empty lane as for a full one: the gathers were most of this loop's time.
+  // Per vector: the four corners of each pixel in one gather of the beam-pair words (from the
+  // bytes of polar_u8 it took two gathers, a cell and its bin neighbour in each beam: the pairs,
+  // built in L1, made the frame 4.5 % faster), then the blend in 32-bit lanes.
+  const Run& last_run = display_runs_[size_t(run_end) - 1];
+  const int n = last_run.record + last_run.count - first;
+  thread_local AlignedVector<uint8_t> row;
+  if (row.size() < size_t(n) + 16) row.resize(size_t(n) + 16);
+  uint8_t* __restrict values = row.data();
+  using Vec16u = uint32_t __attribute__((vector_size(64)));
   using Vec16b = uint8_t __attribute__((vector_size(16)));
   for (int j = 0; j < n; j += 16) {
     const __mmask16 lanes = _cvtu32_mask16((1U << std::min(16, n - j)) - 1U);
-    const Vec16i cv = Vec16i(_mm512_maskz_loadu_epi32(lanes, cells + j)) - cell_base;
-    const Vec16i qv = Vec16i(_mm512_maskz_loadu_epi32(lanes, weights + j));
-    const Vec16i wb = qv & int32_t(kWeightMask), wk = (qv >> int32_t(kWeightBits)) & int32_t(kWeightMask);
-    const Vec16i w = Vec16i(_mm512_mask_i32gather_epi32(__m512i(Vec16i{}), lanes, __m512i(cv), pairs, 2));
-    // Bytes: (b, k), (b + 1, k), (b, k + 1), (b + 1, k + 1).
-    const Vec16i a = w & 0xff, d = (w >> 8) & 0xff, b = (w >> 16) & 0xff, e = (w >> 24) & 0xff;
-    const Vec16i top = (a << 8) + (b - a) * wk, bot = (d << 8) + (e - d) * wk;
-    const Vec16i v = ((top << 8) + (bot - top) * wb + 32768) >> 16;
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(values + j), __m128i(__builtin_convertvector(v, Vec16b)));
+    const Vec16u q = Vec16u(_mm512_maskz_loadu_epi32(lanes, records + j));
+    Vec16u c = q & kOffsetMask;
+    if (cells) c += Vec16u(_mm512_maskz_loadu_epi32(lanes, cells + j));
+    const Vec16u w = Vec16u(_mm512_mask_i32gather_epi32(__m512i(Vec16u{}), lanes, __m512i(c), pairs, 2));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(values + j), __m128i(__builtin_convertvector(blend(w, q), Vec16b)));
   }
   for (int32_t i = run_begin; i < run_end; ++i) {
     const Run run = display_runs_[size_t(i)];
@@ -381,7 +393,10 @@ void FanRemap::display(SonarFrame& f, int sector) const {
     const Run run = display_runs_[size_t(i)];
     const int32_t r = run.record - first;
     prefetchGroundTruth(run);
-    for (int j = 0; j < run.count; ++j) out[run.pixel + j] = blend(pu8, cells[r + j], weights[r + j]);
+    for (int j = 0; j < run.count; ++j) {
+      const uint32_t q = records[r + j], c = (q & kOffsetMask) + (cells ? uint32_t(cells[r + j]) : 0U);
+      out[run.pixel + j] = uint8_t(blend(uint32_t(pairs[c]) | uint32_t(pairs[c + 1]) << 16, q));
+    }
   }
 #endif
 }

@@ -850,18 +850,12 @@ void SonarRenderer::formFanIntensity(SonarFrame& f) const {
 }
 
 void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
-  // (A copied frame has lost the spare capacity: it is sized afresh.)
-  if (beams == n_beams && bins == n_bins && width == w && height == h && !polar.empty() &&
-      polar_u8.capacity() >= polar_u8.size() + kPolarU8Spare)
-    return;
+  if (beams == n_beams && bins == n_bins && width == w && height == h && !polar.empty()) return;
   beams = n_beams, bins = n_bins, width = w, height = h;
   polar_rows_known = false;
   const size_t np = size_t(beams) * bins, nf = size_t(w) * h;
   polar.assign(np, 0.0f);
-  // The fan gather reads each cell with the bytes after it (its bin neighbour has weight 0 at
-  // the last bin): spare capacity, zeroed once, keeps that read inside the allocation.
-  polar_u8.assign(np + kPolarU8Spare, 0);
-  polar_u8.resize(np);
+  polar_u8.assign(np, 0);
   polar_instance.assign(np, 0);
   polar_key.assign(np, 0);
   polar_range.assign(np, 0.0f);

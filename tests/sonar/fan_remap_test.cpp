@@ -170,6 +170,19 @@ TEST(FanRemap, GatherMatchesItsDefinitionWithUnevenBeamsAndSectors) {
   expectGatherMatchesDefinition(c);
 }
 
+// The display's records hold a corner's offset within its sector in 14 bits; where a sector's
+// beams span more cells (16 beams of 1250 bins), the offsets are kept apart.
+TEST(FanRemap, GatherMatchesItsDefinitionWhereASectorSpansMoreCellsThanARecordHolds) {
+  Case c;
+  c.config.num_beams = 64;
+  c.config.max_range_m = 12.5;
+  c.config.range_resolution_m = 0.01;  // 1250 bins
+  c.config.image_width_px = 200;
+  c.config.image_height_px = 240;
+  c.sector_begin = {0, 16, 32, 48, 64};
+  expectGatherMatchesDefinition(c);
+}
+
 // The renderer gathers a sector as soon as the beams its pixels read are ready: beamsRead()
 // must name every beam a sector's gather reads. Changing every other beam's cells changes
 // nothing of the sector's pixels.

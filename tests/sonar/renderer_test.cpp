@@ -220,7 +220,7 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   SonarFrame other_seed;
   r.render(sonarPose(c), 43, 7, other_seed);
   EXPECT_NE(one.polar, other_seed.polar);
-  SonarFrame copy = other_seed;  // a copy has no spare capacity past its arrays: sized afresh
+  SonarFrame copy = other_seed;  // a copy is a frame like any other
   r.render(sonarPose(c), 42, 7, copy);
   EXPECT_TRUE(sameFrame(copy, one));
 }

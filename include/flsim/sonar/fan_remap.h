@@ -42,8 +42,7 @@ class FanRemap {
   /// contestKey()); pixels no cell centre falls in (where the polar grid is coarser
   /// than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
   /// and together cover the image, so they can run in parallel. `f` must have been sized by
-  /// SonarFrame::resize (its polar_u8 keeps the spare capacity the display's reads of a last
-  /// cell's neighbours reach into). Pixels outside the fan are written only if
+  /// SonarFrame::resize for this fan's sonar. Pixels outside the fan are written only if
   /// f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
   /// sector's leading empty bins get 0 without their cells being read (but for the copies, which
@@ -69,12 +68,13 @@ class FanRemap {
   std::vector<float> wb_, wk_;    // weight of b0 + 1 and of k0 + 1
   std::vector<int32_t> db_;       // offset to beam b0 + 1 (0 at the last beam)
   std::vector<int32_t> dk_;       // offset to bin k0 + 1 (0 at the last bin)
-  // Compact bilinear weights for the per-frame gather: bits 0-8 beam weight, 9-17 bin weight
-  // (in 1/256, so the blend is shifts, not divisions), 18 has next beam. A weight is 0 where
-  // its neighbour does not exist, so the next bin can always be read (the frame keeps
-  // SonarFrame::kPolarU8Spare bytes of spare capacity past the last cell: the vector blend
-  // reads a cell and the three bytes after it at once).
-  static constexpr uint32_t kWeightBits = 9, kWeightMask = (1U << kWeightBits) - 1, kNextBeam = 1U << 18;
+  // The display's records, one per in-fan pixel: bits 0-13 the offset of its corner cell (b0,
+  // k0) from the first cell of its sector's corner beams, bits 14-22 the weight of beam b0 + 1
+  // and 23-31 that of bin k0 + 1, in 1/256 (so the blend is shifts, not divisions). Where a
+  // sector's corner beams span more than 2^14 cells, the offsets are in display_cell_ instead
+  // (and bits 0-13 are 0). A weight is 0 where its neighbour does not exist.
+  static constexpr uint32_t kOffsetBits = 14, kOffsetMask = (1U << kOffsetBits) - 1;
+  static constexpr uint32_t kWeightBits = 9, kWeightMask = (1U << kWeightBits) - 1;
   // Pixels outside the fan, as row spans [begin, end) per sector: sector s owns
   // outside_[outside_begin_[s] .. outside_begin_[s + 1]).
   struct Span {
@@ -84,16 +84,16 @@ class FanRemap {
   std::vector<int32_t> outside_begin_;
   // The display values: each sector's in-fan pixels in row order, as runs of consecutive
   // pixels (sector s owns runs [display_begin_[s], display_begin_[s + 1])). A run's pixels take
-  // their corner cells and compact weights from display_cell_ / display_weights_ from `record`
-  // on, and a sector's runs have their records back to back: the sector's pixels are blended in
-  // whole vectors, then stored run by run.
+  // their records from display_records_ (and display_cell_) from `record` on, and a sector's
+  // runs have their records back to back: the sector's pixels are blended in whole vectors,
+  // then stored run by run.
   struct Run {
     int32_t pixel, count, record;
   };
   std::vector<Run> display_runs_;
   std::vector<int32_t> display_begin_;
-  AlignedVector<int32_t> display_cell_;  // (each sector's from a multiple of 16 on)
-  AlignedVector<uint32_t> display_weights_;
+  AlignedVector<uint32_t> display_records_;  // (each sector's from a multiple of 16 on)
+  AlignedVector<int32_t> display_cell_;      // the corner offsets where they do not fit the records, else empty
   // The ground truth, one record per in-fan pixel, grouped by the number K of cells centred in
   // the pixel: a record of contests_[K] is {pixel, nearest cell, its K cells in cell order}. The
   // strongest of the K cells that has an echo wins, else the nearest cell. K = 0 also holds the
@@ -132,13 +132,15 @@ class FanRemap {
   bool knowsZeros(SonarFrame& f) const { return id_ != 0 && f.fan_zero_for == id_ && zeroFrom(f, 0, 0); }
   template <int K>
   void settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const;
-  // The display value of a pixel whose corner cell is `c` and whose compact weights are `q`.
-  uint8_t blend(const uint8_t* __restrict polar_u8, int32_t c, uint32_t q) const {
-    const int32_t wb = int32_t(q & kWeightMask), wk = int32_t((q >> kWeightBits) & kWeightMask);
-    const int32_t d = (q & kNextBeam) ? c + bins_ : c;
-    const int32_t top = (int32_t(polar_u8[c]) << 8) + (int32_t(polar_u8[c + 1]) - int32_t(polar_u8[c])) * wk;
-    const int32_t bot = (int32_t(polar_u8[d]) << 8) + (int32_t(polar_u8[d + 1]) - int32_t(polar_u8[d])) * wk;
-    return uint8_t(((top << 8) + (bot - top) * wb + 32768) >> 16);  // rounded
+  // The display value of a pixel from its record `q` and `w`, its four corners as bytes:
+  // (b0, k0), (b0 + 1, k0), (b0, k0 + 1), (b0 + 1, k0 + 1). On uint32_t, or on vectors of them.
+  // (The blend lies in [0, 255 << 16], so the unsigned arithmetic gives its bits exactly.)
+  template <typename U>
+  static U blend(U w, U q) {
+    const U wb = (q >> kOffsetBits) & kWeightMask, wk = q >> (kOffsetBits + kWeightBits);
+    const U a = w & 0xffU, d = (w >> 8) & 0xffU, b = (w >> 16) & 0xffU, e = w >> 24;
+    const U top = (a << 8) + (b - a) * wk, bot = (d << 8) + (e - d) * wk;
+    return ((top << 8) + (bot - top) * wb + 32768U) >> 16;  // rounded
   }
 };
 

@@ -60,10 +60,6 @@ struct SonarFrame {
   /// and echo_hi) must set it to false.
   bool polar_rows_known{false};
 
-  /// Bytes of zeroed spare capacity polar_u8 keeps past its last cell after resize(): the fan
-  /// gather reads a cell with the bytes after it in one load.
-  static constexpr size_t kPolarU8Spare = 4;
-
   void resize(int n_beams, int n_bins, int w, int h);
   size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
 };
