@@ -16,11 +16,14 @@ namespace flsim {
 namespace {
 
 // One step of a pixel's ground-truth contest: `cell` wins if it has an echo (an instance) and is
-// stronger than the best so far, which its contest key says in one load (see contestKey; start
-// from best_key 0). Selects, not branches, as which cell wins is unpredictable: masks, as GCC made
-// the ternaries of a two-cell contest's second step a branch.
-inline void contest(int32_t cell, const uint32_t* __restrict key, int32_t& best, uint32_t& best_key) {
-  const uint32_t k = key[cell];
+// stronger than the best so far, which its contest key says (see contestKey; start from
+// best_key 0). Selects, not branches, as which cell wins is unpredictable: masks, as GCC made
+// the ternaries of a two-cell contest's second step a branch. (The keys are formed here from
+// the cells' ids and strengths: kept in an array of their own, written by the leakage, they cost
+// a frame 1 MB more to move through the cache and made it slower.)
+inline void contest(int32_t cell, const uint16_t* __restrict id, const float* __restrict strength, int32_t& best,
+                    uint32_t& best_key) {
+  const uint32_t k = contestKey(id[cell], strength[cell]);
   const int32_t take = -int32_t(k > best_key);  // all ones or 0
   best_key = std::max(k, best_key);
   best = (cell & take) | (best & ~take);
@@ -278,7 +281,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   settle<3>(f, sector, empty_below, knows_zeros);
   settle<4>(f, sector, empty_below, knows_zeros);
   // Pixels with more cells than that.
-  const uint32_t* __restrict key = f.polar_key.data();
+  const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const int32_t* r = overflow_.data() + overflow_begin_[size_t(sector)];
   const int32_t* const end = overflow_.data() + overflow_begin_[size_t(sector) + 1];
@@ -287,7 +290,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
     int32_t best = r[1];
     const int count = r[2];
     uint32_t best_key = 0;
-    for (int j = 0; j < count; ++j) contest(r[4 + j], key, best, best_key);
+    for (int j = 0; j < count; ++j) contest(r[4 + j], pid, strength, best, best_key);
     f.fan_instance[p] = pid[best];
     f.fan_range[p] = f.polar_range[size_t(best)];
   }
@@ -403,7 +406,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
 
 template <int K>
 void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const {
-  const uint32_t* __restrict key = f.polar_key.data();
+  const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
   const float* __restrict prange = f.polar_range.data();
   uint16_t* __restrict fid = f.fan_instance.data();
@@ -425,7 +428,7 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
     const int32_t p = r[0];
     int32_t best = r[1];
     uint32_t best_key = 0;
-    for (int j = 0; j < K; ++j) contest(r[2 + j], key, best, best_key);
+    for (int j = 0; j < K; ++j) contest(r[2 + j], pid, strength, best, best_key);
     fid[p] = pid[best];
     frange[p] = prange[best];
   }

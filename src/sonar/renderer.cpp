@@ -760,12 +760,9 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
           acc[k] += noise_mean * exponentialFromBits(streamBits(beam.noise_stream, uint32_t(i0 + k)));
       alignas(64) int32_t idx[kBlock];
       const float* __restrict g = tvg + i0;
-      const uint16_t* __restrict pid = &f.polar_instance[size_t(b) * n + size_t(i0)];
-      uint32_t* __restrict key = &f.polar_key[size_t(b) * n + size_t(i0)];
       for (int k = 0; k < m; ++k) {
         const float I = acc[k] * g[k];
         acc[k] = I;
-        key[k] = contestKey(pid[k], I);
         const float db = 3.0103f * fastLog2(I > 1e-30f ? I : 1e-30f);
         float x = (db + offset) * inv_dyn;
         x = x < 0.0f ? 0.0f : x;
@@ -857,7 +854,6 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   polar.assign(np, 0.0f);
   polar_u8.assign(np, 0);
   polar_instance.assign(np, 0);
-  polar_key.assign(np, 0);
   polar_range.assign(np, 0.0f);
   echo.assign(np, 0.0f);
   fan.assign(nf, 0);

@@ -22,11 +22,6 @@ struct Case {
   bool echo_extents = false;
 };
 
-// The contest keys of the cells, as the renderer leaves them.
-void fillKeys(SonarFrame& f) {
-  for (size_t i = 0; i < f.polar.size(); ++i) f.polar_key[i] = contestKey(f.polar_instance[i], f.polar[i]);
-}
-
 // Fills the polar arrays with random values: ids 0 (no echo) in about a third of the cells.
 void randomPolar(SonarFrame& f, uint32_t seed) {
   std::mt19937 rng(seed);
@@ -39,7 +34,6 @@ void randomPolar(SonarFrame& f, uint32_t seed) {
     f.polar_instance[i] = uint16_t(v < 2 ? 0 : v);
     f.polar_range[i] = range(rng);
   }
-  fillKeys(f);
 }
 
 void expectGatherMatchesDefinition(const Case& c) {
@@ -73,7 +67,6 @@ void expectGatherMatchesDefinition(const Case& c) {
         }
     }
   }
-  fillKeys(f);
   std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));  // stale values every pixel must overwrite
   std::fill(f.fan_instance.begin(), f.fan_instance.end(), uint16_t(0xabcd));
   std::fill(f.fan_range.begin(), f.fan_range.end(), -7.0f);
@@ -207,7 +200,6 @@ void expectGatherReadsOnlyItsBeams(const SonarConfig& config, const std::vector<
     std::copy(f.polar_u8.begin() + first, f.polar_u8.begin() + last, g.polar_u8.begin() + first);
     std::copy(f.polar_instance.begin() + first, f.polar_instance.begin() + last, g.polar_instance.begin() + first);
     std::copy(f.polar_range.begin() + first, f.polar_range.begin() + last, g.polar_range.begin() + first);
-    std::copy(f.polar_key.begin() + first, f.polar_key.begin() + last, g.polar_key.begin() + first);
     remap.gather(f, s);
     remap.gather(g, s);
     ASSERT_EQ(f.fan, g.fan);

@@ -168,7 +168,6 @@ TEST(Renderer, ShadowFallsBehindTheAsset) {
                         : a.polar_u8 != b.polar_u8             ? "polar_u8"
                         : a.polar_instance != b.polar_instance ? "polar_instance"
                         : a.polar_range != b.polar_range       ? "polar_range"
-                        : a.polar_key != b.polar_key           ? "polar_key"
                         : a.fan != b.fan                       ? "fan"
                         : a.fan_instance != b.fan_instance     ? "fan_instance"
                         : a.fan_range != b.fan_range           ? "fan_range"
@@ -670,7 +669,6 @@ TEST(SonarFrame, EveryArrayStartsOnACacheLine) {
     EXPECT_TRUE(line(g->polar_u8.data()));
     EXPECT_TRUE(line(g->polar_instance.data()));
     EXPECT_TRUE(line(g->polar_range.data()));
-    EXPECT_TRUE(line(g->polar_key.data()));
     EXPECT_TRUE(line(g->echo.data()));
     EXPECT_TRUE(line(g->fan.data()));
     EXPECT_TRUE(line(g->fan_instance.data()));

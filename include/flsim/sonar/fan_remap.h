@@ -38,9 +38,8 @@ class FanRemap {
   /// wider than a beam (at 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the
   /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel
   /// holding its centre and the pixel keeps the id and range of its strongest cell (by f.polar,
-  /// among cells with an echo: it compares f.polar_key, which must hold each cell's
-  /// contestKey()); pixels no cell centre falls in (where the polar grid is coarser
-  /// than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
+  /// among cells with an echo: it compares their contestKey()); pixels no cell centre falls in
+  /// (where the polar grid is coarser than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
   /// and together cover the image, so they can run in parallel. `f` must have been sized by
   /// SonarFrame::resize for this fan's sonar. Pixels outside the fan are written only if
   /// f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty

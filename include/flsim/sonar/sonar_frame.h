@@ -19,8 +19,8 @@ constexpr uint16_t assetInstance(size_t j) {
 }
 
 /// A polar cell's rank in the fan's ground-truth contest: 0 without an echo (`instance` 0), else
-/// the bits of its (non-negative) `strength` plus 1, which order as the strengths do. One load
-/// in place of two per contested cell.
+/// the bits of its (non-negative) `strength` plus 1, which order as the strengths do: one
+/// comparison in place of two per contested cell.
 inline uint32_t contestKey(uint16_t instance, float strength) {
   uint32_t bits;
   std::memcpy(&bits, &strength, sizeof bits);
@@ -46,9 +46,6 @@ struct SonarFrame {
   /// writes into fan, fan_instance or fan_range must set it to 0.
   uint64_t fan_zero_for{0};
   std::vector<int32_t> fan_zero_from;
-
-  /// [beam][bin] contestKey() of each polar cell: what the fan's ground truth compares.
-  AlignedVector<uint32_t> polar_key;
 
   // Scratch (kept to avoid reallocation).
   AlignedVector<float> echo;              // [beam][bin] accumulated echo before leakage
