@@ -197,11 +197,13 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
 
   // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
   display_begin_.assign(size_t(sectors) + 1, 0);
-  std::vector<int32_t> pixel_of;  // each record's pixel
+  std::vector<int32_t> pixel_of;                        // each record's pixel
+  std::vector<std::pair<int32_t, int32_t>> records_of;  // each sector's records [first, end)
   for (int s = 0; s < sectors; ++s) {
     // Each sector's records from a multiple of 16 on (after unused ones), so its vectors of 16
     // records are whole cache lines.
     while (pixel_of.size() % 16 != 0) pixel_of.push_back(-1);
+    const int32_t first = int32_t(pixel_of.size());
     for (const int32_t p : by_sector[size_t(s)]) {
       const size_t q = size_t(p);
       if (cell_[q] < 0) continue;
@@ -214,6 +216,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       pixel_of.push_back(p);
     }
     display_begin_[size_t(s) + 1] = int32_t(display_runs_.size());
+    records_of.emplace_back(first, int32_t(pixel_of.size()));
   }
   // The beams each sector's gather reads: its ground-truth records' and its display corners'
   // (each corner with the next beam, where there is one).
@@ -222,10 +225,10 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   for (int s = 0; s < sectors; ++s) {
     int lo = sector_beams_[2 * size_t(s)], hi = sector_beams_[2 * size_t(s) + 1];
     if (lo > hi) lo = beams, hi = -1;
-    if (display_begin_[size_t(s)] < display_begin_[size_t(s) + 1]) {
-      const Run& last = display_runs_[size_t(display_begin_[size_t(s) + 1]) - 1];
+    const auto [first, end] = records_of[size_t(s)];
+    if (first < end) {
       int corner_lo = beams, corner_hi = -1;
-      for (int32_t i = display_runs_[size_t(display_begin_[size_t(s)])].record; i < last.record + last.count; ++i) {
+      for (int32_t i = first; i < end; ++i) {
         const int b = cell_[size_t(pixel_of[size_t(i)])] / bins;
         corner_lo = std::min(corner_lo, b), corner_hi = std::max(corner_hi, b);
         lo = std::min(lo, b);
@@ -246,10 +249,8 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   display_records_.assign(pixel_of.size(), 0);
   if (!fits) display_cell_.assign(pixel_of.size(), 0);
   for (int s = 0; s < sectors; ++s) {
-    if (display_begin_[size_t(s)] == display_begin_[size_t(s) + 1]) continue;
-    const Run& last = display_runs_[size_t(display_begin_[size_t(s) + 1]) - 1];
     const int32_t base = display_beams_[2 * size_t(s)] * bins;
-    for (int32_t i = display_runs_[size_t(display_begin_[size_t(s)])].record; i < last.record + last.count; ++i) {
+    for (int32_t i = records_of[size_t(s)].first; i < records_of[size_t(s)].second; ++i) {
       const size_t q = size_t(pixel_of[size_t(i)]);
       const int32_t offset = cell_[q] - base;
       display_records_[size_t(i)] = weights[q] << kOffsetBits | (fits ? uint32_t(offset) : 0U);

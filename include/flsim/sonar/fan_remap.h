@@ -39,10 +39,10 @@ class FanRemap {
   /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel
   /// holding its centre and the pixel keeps the id and range of its strongest cell (by f.polar,
   /// among cells with an echo: it compares their contestKey()); pixels no cell centre falls in
-  /// (where the polar grid is coarser than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are disjoint
-  /// and together cover the image, so they can run in parallel. `f` must have been sized by
-  /// SonarFrame::resize for this fan's sonar. Pixels outside the fan are written only if
-  /// f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
+  /// (where the polar grid is coarser than the fan) take the nearest cell. Pixels outside the
+  /// fan get 0. Sectors are disjoint and together cover the image, so they can run in parallel.
+  /// `f` must have been sized by SonarFrame::resize for this fan's sonar. Pixels outside the fan
+  /// are written only if f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
   /// sector's leading empty bins get 0 without their cells being read (but for the copies, which
   /// are read in cell order, whatever their bins).
