@@ -5,7 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "flsim/geometry/pose.h"
@@ -43,6 +45,20 @@ void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report, const
 /// exists, is a folder and is writable, and `path` is not a folder. Commands call it before
 /// any work, so a bad destination fails at once, not after minutes of computing.
 void checkDestination(const std::string& path, const std::string& flag);
+
+/// The value of a whole-number flag that was not given (any value a user gives, negative ones
+/// included, is then checked, not mistaken for "not given").
+constexpr long kNotGiven = std::numeric_limits<long>::min();
+
+/// A CLI11 check that a flag's value is a whole number in [0, max], in decimal digits.
+CLI::Validator wholeNumber(unsigned long long max);
+/// Adds the flag `--seed` to `cmd`: a whole number >= 0 (CLI11 alone would take "-1" into an
+/// unsigned seed as 2^64 - 1, and into a signed one as "not given").
+template <typename T>
+CLI::Option* addSeedOption(CLI::App* cmd, T& seed, const std::string& description) {
+  static_assert(std::is_integral_v<T>, "a seed is a whole number");
+  return cmd->add_option("--seed", seed, description)->check(wholeNumber(std::numeric_limits<T>::max()));
+}
 
 /// Parses "x,y,z,yaw_deg" (or with ",roll_deg,pitch_deg") into a pose; throws Error naming
 /// `flag` and the bad value.

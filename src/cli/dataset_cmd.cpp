@@ -108,8 +108,7 @@ void addDatasetCommand(CLI::App& app) {
       "dataset", "render a labelled dataset (YOLO OBB detection + place-region classification) from pose grids");
   cmd->add_option("--config", a->config, "dataset YAML file (see scenes/dataset_plant.yaml)");
   cmd->add_option("--out", a->out, "output directory (must not exist or be empty, unless --resume)");
-  a->seed_opt =
-      cmd->add_option("--seed", a->seed, "seed of poses' jitter, splits and rendering (overrides the config)");
+  a->seed_opt = addSeedOption(cmd, a->seed, "seed of poses' jitter, splits and rendering (overrides the config)");
   cmd->add_option("--obb-source", a->obb_source, "OBB written to the YOLO labels: pose (default) or pixels");
   a->previews_opt = cmd->add_option("--previews", a->previews, "write N preview images with the labels drawn")
                         ->check(CLI::Range(0, 100000));

@@ -22,7 +22,7 @@ namespace {
 
 struct EvalArgs {
   std::string config, out, missions, modes, methods, shard, sonar, missions_dir;
-  long runs{-1}, seed{-1}, sweep_runs{-1};
+  long runs{kNotGiven}, seed{kNotGiven}, sweep_runs{kNotGiven};
   bool sweep{false};
 };
 
@@ -56,14 +56,14 @@ void runEval(const EvalArgs& a) {
   if (!a.missions.empty()) config.missions = parseMissionList(a.missions, "--missions");
   if (!a.modes.empty()) config.modes = parseModeList(a.modes, "--modes");
   if (!a.methods.empty()) config.methods = parseMethodList(a.methods, "--methods");
-  if (a.runs >= 0) {
+  if (a.runs != kNotGiven) {
     require(a.runs >= 1 && a.runs <= 100000, "--runs: must be in [1, 100000], got " + std::to_string(a.runs));
     config.runs = size_t(a.runs);
   }
-  if (a.seed >= 0) config.seed = uint64_t(a.seed);
+  if (a.seed != kNotGiven) config.seed = uint64_t(a.seed);
   if (!a.sonar.empty()) config.sonar_path = a.sonar;
   if (a.sweep) config.sweep.enabled = true;
-  if (a.sweep_runs >= 0) {
+  if (a.sweep_runs != kNotGiven) {
     require(a.sweep_runs >= 1 && a.sweep_runs <= 100000,
             "--sweep-runs: must be in [1, 100000], got " + std::to_string(a.sweep_runs));
     config.sweep.runs = size_t(a.sweep_runs);
@@ -140,7 +140,7 @@ void addEvalCommand(CLI::App& app) {
   cmd->add_option("--missions-dir", a->missions_dir, "directory of missionN.yaml (default scenes)");
   cmd->add_option("--modes", a->modes, "localization,tracking (default both)");
   cmd->add_option("--methods", a->methods, "PF-SAD,PF-SAD+PRec,PF-SAD+SR,PF-SAD+PRec+SR (default all four)");
-  cmd->add_option("--seed", a->seed, "seed of the evaluation; every run's seed is a hash of it (default 1)");
+  addSeedOption(cmd, a->seed, "seed of the evaluation; every run's seed is a hash of it (default 1)");
   cmd->add_option("--sonar", a->sonar, "sonar YAML file (default: Tritech Gemini 720i)");
   cmd->add_flag("--sweep", a->sweep, "also sweep detector noise, miss rate, PRec confusion and particle count");
   cmd->add_option("--sweep-runs", a->sweep_runs, "runs per sweep point, method and mission (default 5)");

@@ -1,8 +1,10 @@
 // flsim: forward-looking sonar simulation and sonar-based AUV localization.
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "commands.h"
 #include "flsim/util/error.h"
@@ -24,7 +26,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help, --version
+    // A bad flag is bad input like any other: one line, exit code 2.
+    std::string line = e.what();
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    std::string command = "flsim";
+    for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
+    std::cerr << "flsim: error: " << line << " (" << command << " --help lists the options)\n";
+    return 2;
   } catch (const flsim::Error& e) {
     std::cerr << "flsim: error: " << e.what() << "\n";
     return 2;

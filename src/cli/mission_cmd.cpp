@@ -21,8 +21,8 @@ namespace {
 
 struct MissionArgs {
   std::string mission, out, config, sonar, mode, obs;
-  long particles{-1};
-  long seed{-1};
+  long particles{kNotGiven};
+  long seed{kNotGiven};
   bool frames{false};
 };
 
@@ -31,12 +31,12 @@ void runMissionCommand(const MissionArgs& a) {
   MissionOptions options = a.config.empty() ? MissionOptions{} : loadRunConfig(a.config);
   if (!a.mode.empty()) options.mode = parseRunMode(a.mode, "--mode");
   if (!a.obs.empty()) options.observations = parseObservationSet(a.obs, "--obs");
-  if (a.particles >= 0) {
+  if (a.particles != kNotGiven) {
     require(a.particles >= 1 && a.particles <= 10'000'000,
             "--particles: must be in [1, 10000000], got " + std::to_string(a.particles));
     options.particles = size_t(a.particles);
   }
-  if (a.seed >= 0) options.seed = uint64_t(a.seed);
+  if (a.seed != kNotGiven) options.seed = uint64_t(a.seed);
   options.validate("run");
   const std::unique_ptr<MissionSetup> setup = loadMissionSetup(a.mission, a.sonar);
 
@@ -82,7 +82,7 @@ void addMissionCommand(CLI::App& app) {
                   "localization (100 m disc, any yaw) or tracking (1 m disc, +-9 deg); default tracking");
   cmd->add_option("--obs", a->obs, "observation models: sad or sad+prec (default)");
   cmd->add_option("--particles", a->particles, "particle count (default 3000 localization, 1500 tracking)");
-  cmd->add_option("--seed", a->seed, "seed of INS errors, filter, perception and speckle (default 1)");
+  addSeedOption(cmd, a->seed, "seed of INS errors, filter, perception and speckle (default 1)");
   cmd->add_flag("--frames", a->frames, "also write every fan image with the detections drawn (frames/)");
   cmd->add_option("--config", a->config, "run config YAML (filter, perception, init; flags override it)");
   cmd->add_option("--sonar", a->sonar, "sonar YAML file (default: Tritech Gemini 720i)");

@@ -1,6 +1,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -58,11 +60,25 @@ void runRegisteredBenches(const BenchContext& ctx, nlohmann::json& report, const
     if (only.empty() || std::find(only.begin(), only.end(), b.name) != only.end()) b.fn(ctx, report);
 }
 
+CLI::Validator wholeNumber(unsigned long long max) {
+  return CLI::Validator(
+      [max](const std::string& value) {
+        const std::string rule = "must be a whole number in [0, " + std::to_string(max) + "], got '" + value + "'";
+        if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos) return rule;
+        errno = 0;
+        const unsigned long long v = std::strtoull(value.c_str(), nullptr, 10);
+        return errno == ERANGE || v > max ? rule : std::string();
+      },
+      "", "whole number");
+}
+
 void checkDestination(const std::string& path, const std::string& flag) {
   namespace fs = std::filesystem;
   const fs::path parent = fs::path(path).parent_path();
   const fs::path folder = parent.empty() ? fs::path(".") : parent;
   std::error_code ec;
+  require(fs::is_directory(folder, ec) || !fs::exists(folder, ec),
+          flag + ": " + path + ": " + folder.string() + " is a file, not a folder");
   require(fs::is_directory(folder, ec), flag + ": " + path + ": folder " + folder.string() + " does not exist");
   require(!fs::is_directory(path, ec), flag + ": " + path + ": is a directory");
   require(::access(folder.c_str(), W_OK) == 0, flag + ": " + path + ": folder " + folder.string() + " is not writable");

@@ -74,7 +74,7 @@ void addRenderCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", args->out, "output directory")->required();
   cmd->add_option("--sonar", args->sonar, "sonar YAML file (default: Tritech Gemini 720i)");
-  cmd->add_option("--seed", args->seed, "seed of speckle and noise");
+  addSeedOption(cmd, args->seed, "seed of speckle and noise");
   cmd->callback([args] { runRender(*args); });
 }
 const CommandRegistrar kRegistrar{10, addRenderCommand};

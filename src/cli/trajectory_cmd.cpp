@@ -98,7 +98,7 @@ void addTrajectoryCommand(CLI::App& app) {
   cmd->add_option("--mission", args->mission, "mission YAML file")->required();
   cmd->add_option("--out", args->out, "ground truth: .tum/.txt (TUM, for evo) or .csv (every field)")->required();
   cmd->add_option("--dr", args->dr, "also write the INS/DVL dead reckoning (.tum/.txt or .csv)");
-  cmd->add_option("--seed", args->seed, "seed of the INS/DVL errors");
+  addSeedOption(cmd, args->seed, "seed of the INS/DVL errors");
   cmd->add_option("--plot", args->plot, "top-down map PNG (assets, ground truth, dead reckoning with --dr)");
   cmd->callback([args] { runTrajectory(*args); });
 }

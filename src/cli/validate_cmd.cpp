@@ -1,5 +1,8 @@
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -29,6 +32,9 @@ void addValidateProjectionCommand(CLI::App& app) {
   cmd->add_option("--ranges", a->options.ranges, "targets along range")->check(CLI::Range(1, 100));
   cmd->add_option("--azimuths", a->options.azimuths, "targets across the fan")->check(CLI::Range(1, 100));
   cmd->callback([a] {
+    for (const auto& [flag, px] : {std::pair{"--max-median-px", a->max_median_px}, std::pair{"--max-px", a->max_px}})
+      require(std::isfinite(px) && px > 0.0,
+              std::string(flag) + ": must be a number of pixels > 0, got " + formatNumber(px));
     if (!a->json.empty()) checkDestination(a->json, "--json");
     const SonarConfig config = a->sonar.empty() ? SonarConfig{} : loadSonarConfig(a->sonar);
     const ProjectionValidation r = validateProjection(config, a->options);

@@ -125,6 +125,7 @@ SceneDescription parseSceneDescription(const YAML::Node& root, const std::string
   if (top.has("materials")) {
     const YAML::Node mats = top.child("materials");
     if (!mats.IsMap()) throw Error(top.where("materials") + ": expected a mapping name -> reflectivity");
+    requireUniqueKeys(mats, top.where("materials"));
     for (const auto& kv : mats) {
       const std::string name = kv.first.Scalar();
       d.materials[name] = parseMaterial(kv.second, top.where("materials") + "." + name);

@@ -38,6 +38,17 @@ void SonarConfig::validate(const std::string& w) const {
       check(i == 0 || b > bearings_rad[i - 1], w, "bearings_deg[" + std::to_string(i) + "]",
             "must be strictly ascending", radToDeg(b));
     }
+    // The beams must fill the fan: each edge beam within one beam spacing of its side of the FoV
+    // (generated bearings lie half a spacing in). The remap gives a pixel the beams bracketing it,
+    // so past a narrower table the edge beams would be stretched across the rest of the fan.
+    const size_t n = bearings_rad.size();
+    if (n >= 2) {
+      const double half = horizontal_fov_rad / 2, first = bearings_rad[0], last = bearings_rad[n - 1];
+      if (first + half > bearings_rad[1] - first + 1e-9 || half - last > last - bearings_rad[n - 2] + 1e-9)
+        throw Error(w + ".bearings_deg: must span horizontal_fov_deg (" + formatNumber(radToDeg(horizontal_fov_rad)) +
+                    "), its first and last beams within one beam spacing of -fov/2 and +fov/2, got [" +
+                    formatNumber(radToDeg(first)) + " .. " + formatNumber(radToDeg(last)) + "]");
+    }
   }
   check(std::isfinite(range_resolution_m) && range_resolution_m > 0.0, w, "range_resolution_m", "must be > 0",
         range_resolution_m);

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 #include "flsim/util/error.h"
 
@@ -73,19 +74,64 @@ void StagedOutput::commit() {
   if (!fs::exists(out_dir_, ec)) {
     fs::rename(staging_, out_dir_, ec);
     if (ec) throw Error(out_dir_.string() + ": cannot move output into place: " + systemError(ec));
-  } else {
-    for (auto it = fs::recursive_directory_iterator(staging_); it != fs::recursive_directory_iterator(); ++it) {
-      const fs::path rel = fs::relative(it->path(), staging_);
-      const fs::path dst = out_dir_ / rel;
-      if (it->is_directory()) {
-        fs::create_directories(dst, ec);
-      } else {
-        fs::rename(it->path(), dst, ec);
-        if (ec) throw Error(dst.string() + ": cannot move output into place: " + systemError(ec));
-      }
-    }
-    fs::remove_all(staging_, ec);
+    committed_ = true;
+    return;
   }
+  // Into an existing directory, all or nothing. First every destination is checked (a folder or
+  // a file where a file or a folder goes fails here, before anything moves), then the files go
+  // in one by one, each file they replace moved aside into the staging directory; if a move
+  // still fails, the ones made are undone and the files replaced put back.
+  std::vector<fs::path> files;  // relative to the staging directory
+  for (auto it = fs::recursive_directory_iterator(staging_); it != fs::recursive_directory_iterator(); ++it)
+    if (!it->is_directory()) files.push_back(fs::relative(it->path(), staging_));
+  std::vector<fs::path> created;  // sub-directories made in the destination
+  const auto undoDirectories = [&] {
+    for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ec);
+  };
+  for (const fs::path& rel : files) {
+    const fs::path dst = out_dir_ / rel;
+    fs::path d = out_dir_;
+    for (const fs::path& part : rel.parent_path()) {
+      d /= part;
+      if (fs::is_directory(d, ec)) continue;
+      if (fs::exists(d, ec) || !fs::create_directory(d, ec)) {
+        undoDirectories();
+        throw Error(d.string() + ": cannot move output into place: " +
+                    (ec ? systemError(ec) : std::string("a file is in the way of a folder")));
+      }
+      created.push_back(d);
+    }
+    if (fs::is_directory(dst, ec)) {
+      undoDirectories();
+      throw Error(dst.string() + ": cannot move output into place: a folder is in the way");
+    }
+  }
+  const fs::path aside = staging_ / ".flsim-replaced";
+  struct Move {
+    fs::path dst, old;  // `old`: where the file it replaced went (empty if none)
+  };
+  std::vector<Move> done;
+  for (const fs::path& rel : files) {
+    Move m{out_dir_ / rel, {}};
+    std::error_code move_ec;
+    if (fs::exists(fs::symlink_status(m.dst, ec))) {
+      m.old = aside / rel;
+      fs::create_directories(m.old.parent_path(), move_ec);
+      if (!move_ec) fs::rename(m.dst, m.old, move_ec);
+    }
+    if (!move_ec) fs::rename(staging_ / rel, m.dst, move_ec);
+    if (move_ec) {
+      if (!m.old.empty() && !fs::exists(fs::symlink_status(m.dst, ec))) fs::rename(m.old, m.dst, ec);
+      for (auto it = done.rbegin(); it != done.rend(); ++it) {
+        fs::remove(it->dst, ec);
+        if (!it->old.empty()) fs::rename(it->old, it->dst, ec);
+      }
+      undoDirectories();
+      throw Error(m.dst.string() + ": cannot move output into place: " + systemError(move_ec));
+    }
+    done.push_back(std::move(m));
+  }
+  fs::remove_all(staging_, ec);
   committed_ = true;
 }
 

@@ -1,12 +1,26 @@
 #include "flsim/util/yaml_reader.h"
 
 #include <cmath>
+#include <filesystem>
+#include <set>
 
 #include "flsim/util/error.h"
 
 namespace flsim {
 
+namespace {
+
+// "file.yaml: sonar" + "key" -> "file.yaml: sonar.key"; "file.yaml:" + "key" -> "file.yaml: key".
+std::string childWhere(const std::string& context, const std::string& key) {
+  const bool file_level = !context.empty() && context.back() == ':';
+  return context + (file_level ? " " : ".") + key;
+}
+
+}  // namespace
+
 YAML::Node loadYamlFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, not a YAML file");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
@@ -14,6 +28,16 @@ YAML::Node loadYamlFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw Error(path + ": line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1) +
                 ": " + e.msg);
+  } catch (const std::exception& e) {  // an I/O error while reading
+    throw Error(path + ": cannot read file: " + e.what());
+  }
+}
+
+void requireUniqueKeys(const YAML::Node& map, const std::string& context) {
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    const std::string key = kv.first.Scalar();
+    if (!seen.insert(key).second) throw Error(childWhere(context, key) + ": key given twice");
   }
 }
 
@@ -22,6 +46,7 @@ YamlMap::YamlMap(const YAML::Node& node, std::string context) : node_(node), con
     const bool file_level = !context_.empty() && context_.back() == ':';
     throw Error(context_ + (file_level ? " " : ": ") + "expected a mapping of keys to values");
   }
+  requireUniqueKeys(node_, context_);
 }
 
 bool YamlMap::has(const std::string& key) const {
@@ -29,8 +54,7 @@ bool YamlMap::has(const std::string& key) const {
 }
 
 std::string YamlMap::where(const std::string& key) const {
-  const bool file_level = !context_.empty() && context_.back() == ':';
-  return context_ + (file_level ? " " : ".") + key;
+  return childWhere(context_, key);
 }
 
 double yamlNumber(const YAML::Node& node, const std::string& where) {

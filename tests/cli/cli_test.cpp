@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -254,6 +255,60 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheResult) {
   EXPECT_TRUE(readFile(one / "polar_intensity.npy") == readFile(two / "polar_intensity.npy"));
 }
 
+// A render whose files cannot all go into an existing directory (here a folder is in the way of
+// polar.png) changes nothing there: none of the files that could go in are left behind.
+TEST_F(Cli, RenderIntoExistingDirectoryThatCannotTakeAFileChangesNothing) {
+  const fs::path out = dir_ / "existing";
+  fs::create_directories(out / "polar.png");
+  write("existing/fan.png", "old fan");
+  const RunResult r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", out));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find((out / "polar.png").string()), std::string::npos) << r.err;
+  std::set<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(out)) names.insert(fs::relative(e.path(), out).string());
+  EXPECT_EQ(names, (std::set<std::string>{"fan.png", "polar.png"}));
+  EXPECT_EQ(readFile(out / "fan.png"), "old fan");
+}
+
+// Bad flags are bad input like any other: one line naming the flag, exit code 2.
+TEST_F(Cli, BadFlagsGiveOneLineAndExitCode2) {
+  const fs::path out = dir_ / "out";
+  const std::string good = render("scenes/plant.yaml", "-10,-4,-26,20", out);
+  const struct {
+    std::string args;
+    std::vector<std::string> parts;
+  } cases[] = {
+      {good + " --seed abc", {"--seed", "abc", "flsim render --help"}},
+      {good + " --seed -1", {"--seed", "-1"}},                                      // was taken as 2^64 - 1
+      {good + " --seed 18446744073709551616", {"--seed", "18446744073709551616"}},  // 2^64
+      {"eval --runs -5 --out " + quote(out.string()), {"--runs", "-5"}},            // was ignored
+      {"mission --mission scenes/mission1.yaml --out " + quote(out.string()) + " --particles -1", {"--particles"}},
+      {"validate-projection --max-px nan", {"--max-px", "nan"}},
+      {good + " --bogus", {"--bogus"}},
+      {"render --scene scenes/plant.yaml --pose -10,-4,-26,20", {"--out"}},
+      {"mission --mission scenes/mission1.yaml --out " + quote(out.string()) + " --seed -3", {"--seed", "-3"}},
+      {"--threads 5000 render", {"--threads", "5000"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const RunResult r = flsim(c.args);
+    EXPECT_EQ(r.exit_code, 2);
+    expectOneLineError(r, c.parts, out);
+  }
+}
+
+TEST_F(Cli, SceneThatIsAFolder) {
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render(dir_.string(), "-10,0,-26,0", out)), {dir_.string(), "is a folder"}, out);
+}
+
+TEST_F(Cli, KeyGivenTwice) {
+  const std::string scene = write("scene.yaml", "seabed: {depth_m: 30, depth_m: 40}\n");
+  const fs::path out = dir_ / "out";
+  expectOneLineError(flsim(render(scene, "-10,0,-26,0", out)), {scene, "seabed.depth_m", "twice"}, out);
+}
+
 TEST_F(Cli, RenderIntoExistingDirectoryKeepsOtherFiles) {
   const fs::path out = dir_ / "existing";
   fs::create_directories(out);
@@ -328,6 +383,14 @@ TEST_F(Cli, BenchJsonThatIsAFolderFailsAtOnce) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, ValidateProjectionJsonUnderAFileFailsAtOnce) {
+  const std::string file = write("plain.txt", "x");
+  const fs::path json = fs::path(file) / "validation.json";
+  const RunResult r = flsim("validate-projection --json " + quote(json.string()));
+  expectOneLineError(r, {"--json", file, "is a file, not a folder"}, json);
   EXPECT_EQ(r.out, "");
 }
 

@@ -179,6 +179,11 @@ TEST_F(BadScene, UnknownMaterial) {
   EXPECT_TRUE(contains(msg, "unobtainium")) << msg;
 }
 
+TEST_F(BadScene, MaterialDefinedTwice) {
+  const std::string msg = errorOf("materials: {steel: 0.9, grp: 0.5, steel: 0.7}\n");
+  EXPECT_TRUE(contains(msg, "materials.steel: key given twice")) << msg;
+}
+
 TEST_F(BadScene, BadMaterialValue) {
   const std::string msg = errorOf("materials: {steel: {reflectivity: 1.5}}\n");
   EXPECT_TRUE(contains(msg, "materials.steel.reflectivity")) << msg;

@@ -148,9 +148,37 @@ TEST(SonarConfig, SineBearingsHaveEqualSineSteps) {
 TEST(SonarConfig, ExplicitBearingsAreReturned) {
   SonarConfig c;
   c.num_beams = 3;
+  c.horizontal_fov_rad = 1.0;  // the beams span +-0.5 rad (the last within a spacing of the edge)
   c.bearings_rad = {-0.5, 0.0, 0.25};
   EXPECT_NO_THROW(c.validate());
   EXPECT_EQ(c.bearings(), (std::vector<double>{-0.5, 0.0, 0.25}));
+}
+
+// A table must fill the fan (else the remap stretches its edge beams across the rest): each edge
+// beam within one spacing of its side of the FoV. The generated tables are half a spacing in.
+TEST(SonarConfig, BearingTableMustSpanTheFov) {
+  for (const BearingSpacing spacing : {BearingSpacing::kUniform, BearingSpacing::kSine}) {
+    SonarConfig c;
+    c.bearing_spacing = spacing;
+    c.bearings_rad = c.bearings();
+    EXPECT_NO_THROW(c.validate());
+  }
+  SonarConfig c;
+  c.num_beams = 3;
+  c.bearings_rad = {degToRad(-10.0), 0.0, degToRad(10.0)};  // in a 120 deg fan
+  const std::string msg = errorOf([&] { c.validate(); });
+  EXPECT_TRUE(contains(msg, "sonar.bearings_deg")) << msg;
+  EXPECT_TRUE(contains(msg, "span horizontal_fov_deg (120)")) << msg;
+  c.horizontal_fov_rad = degToRad(40.0);  // edges 20 deg out: 10 deg past each edge beam, one spacing
+  EXPECT_NO_THROW(c.validate());
+  c.horizontal_fov_rad = degToRad(40.1);
+  EXPECT_THROW(c.validate(), Error);
+  c.horizontal_fov_rad = degToRad(40.0);
+  c.bearings_rad = {degToRad(-10.0), 0.0, degToRad(5.0)};  // the starboard side is fine, port is not
+  EXPECT_THROW(c.validate(), Error);
+  c.num_beams = 1;  // one beam covers the whole fan
+  c.bearings_rad = {0.0};
+  EXPECT_NO_THROW(c.validate());
 }
 
 TEST(SonarConfig, MountPosePointsBoresightDown) {
@@ -212,7 +240,8 @@ TEST(ParseSonarConfig, GeminiFileEqualsDefaults) {
 }
 
 TEST(ParseSonarConfig, ExplicitBearingsInDegrees) {
-  const SonarConfig c = parseSonarConfig(YAML::Load("num_beams: 3\nbearings_deg: [-10, 0, 10]\n"), "s.yaml: sonar");
+  const SonarConfig c = parseSonarConfig(
+      YAML::Load("num_beams: 3\nhorizontal_fov_deg: 30\nbearings_deg: [-10, 0, 10]\n"), "s.yaml: sonar");
   ASSERT_EQ(c.bearings().size(), 3u);
   EXPECT_NEAR(c.bearings()[0], degToRad(-10.0), 1e-12);
   EXPECT_NEAR(c.bearings()[2], degToRad(10.0), 1e-12);

@@ -156,6 +156,43 @@ TEST_F(StagedOutputTest, NoCommitIntoExistingDirLeavesItUnchanged) {
   EXPECT_EQ(readFile(out / "a.txt"), "old a");
 }
 
+// All or nothing into an existing directory too: a folder where a staged file goes (or a file
+// where a staged folder goes) fails the commit, naming it, and no file has been moved in or
+// replaced. (Twenty files besides, so whatever order they are visited in, some come first.)
+TEST_F(StagedOutputTest, CommitThatCannotPlaceAFileChangesNothing) {
+  for (const bool folder_in_the_way : {true, false}) {
+    SCOPED_TRACE(folder_in_the_way ? "a folder where a file goes" : "a file where a folder goes");
+    const fs::path out = base_ / (folder_in_the_way ? "out1" : "out2");
+    fs::create_directories(out);
+    writeText(out / "a00.txt", "old a00");
+    writeText(out / "keep.txt", "kept");
+    fs::path blocked;
+    if (folder_in_the_way) {
+      fs::create_directories(out / "m.txt" / "inner");
+      blocked = out / "m.txt";
+    } else {
+      writeText(out / "sub", "a file");
+      blocked = out / "sub";
+    }
+    const auto before = recursiveListing(out);
+    {
+      StagedOutput staged(out);
+      for (int i = 0; i < 20; ++i) writeText(staged.path((i < 10 ? "a0" : "a") + std::to_string(i) + ".txt"), "new");
+      writeText(staged.path("m.txt"), "new m");
+      writeText(staged.path("sub/deep/b.txt"), "new b");
+      try {
+        staged.commit();
+        ADD_FAILURE() << "commit did not throw";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(blocked.string()), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_EQ(recursiveListing(out), before);
+    EXPECT_EQ(readFile(out / "a00.txt"), "old a00");
+    EXPECT_EQ(readFile(out / "keep.txt"), "kept");
+  }
+}
+
 TEST_F(StagedOutputTest, PathUnderRegularFileThrowsNamingPath) {
   writeText(base_ / "file.txt", "not a directory");
   const auto before = listing(base_);

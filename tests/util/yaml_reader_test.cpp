@@ -152,6 +152,22 @@ TEST(LoadYamlFile, MalformedYamlGivesPathAndLine) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(LoadYamlFile, FolderGivesPath) {
+  const std::string path = ::testing::TempDir();
+  const std::string msg = errorOf([&] { loadYamlFile(path); });
+  EXPECT_TRUE(contains(msg, path)) << msg;
+  EXPECT_TRUE(contains(msg, "is a folder")) << msg;
+}
+
+// YAML forbids a key twice in a mapping; yaml-cpp keeps both and a lookup finds the first, so
+// the second would be silently ignored.
+TEST(YamlMap, KeyGivenTwiceNamesIt) {
+  const std::string msg = errorOf([] { YamlMap m(YAML::Load("a: 1\nb: 2\na: 3\n"), "f.yaml: sonar"); });
+  EXPECT_EQ(msg, "f.yaml: sonar.a: key given twice");
+  EXPECT_EQ(errorOf([] { requireUniqueKeys(YAML::Load("{x: 1, x: 1}"), "f.yaml:"); }), "f.yaml: x: key given twice");
+  EXPECT_NO_THROW(requireUniqueKeys(YAML::Load("{x: 1, y: {x: 1}}"), "f.yaml:"));
+}
+
 TEST(LoadYamlFile, MissingFileGivesPath) {
   const std::string path = "/nonexistent/flsim/no_such_file.yaml";
   const std::string msg = errorOf([&] { loadYamlFile(path); });

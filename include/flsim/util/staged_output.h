@@ -19,7 +19,9 @@ class StagedOutput {
 
   /// Where to write the file `name` (relative, may contain sub-directories) before commit.
   std::filesystem::path path(const std::string& name) const;
-  /// Moves every staged file into the destination, replacing files of the same name.
+  /// Moves every staged file into the destination, replacing files of the same name. All or
+  /// nothing: if a file cannot go in (a folder in its way, ...), it throws Error naming it and
+  /// the destination is as it was before.
   void commit();
   const std::filesystem::path& destination() const { return out_dir_; }
 

@@ -11,13 +11,20 @@
 
 namespace flsim {
 
-/// Parses a YAML file; throws Error("<path>: line L, column C: <reason>") on failure.
+/// Parses a YAML file; throws Error("<path>: line L, column C: <reason>") on failure, and
+/// Error naming the path when it is a folder or cannot be read.
 YAML::Node loadYamlFile(const std::string& path);
+
+/// Throws Error naming the key ("<context>.<key>: key given twice") if the mapping `map` has a
+/// key more than once (YAML forbids it; yaml-cpp keeps both, and a lookup finds the first).
+/// YamlMap checks its mapping; call it for mappings read without one.
+void requireUniqueKeys(const YAML::Node& map, const std::string& context);
 
 /// A YAML mapping being read. Call finish() after reading to reject unknown keys.
 class YamlMap {
  public:
-  /// Throws unless `node` is a mapping. `context` prefixes every error ("file.yaml: sonar").
+  /// Throws unless `node` is a mapping with no key twice. `context` prefixes every error
+  /// ("file.yaml: sonar").
   YamlMap(const YAML::Node& node, std::string context);
 
   bool has(const std::string& key) const;
