@@ -23,6 +23,9 @@ struct CommandRegistrar {
 };
 /// The registered subcommands, sorted by order.
 void addRegisteredCommands(CLI::App& app);
+/// Makes an empty value of any flag or argument of `app` and its subcommands an error ("--mode ''"
+/// is a mistake, not a request for the default).
+void rejectEmptyValues(CLI::App& app);
 
 /// `flsim bench` sections: each adds its figures (JSON keys) to the one report. Registered like
 /// commands; `frames_hint` scales the work (the --frames flag).

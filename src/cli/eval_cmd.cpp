@@ -1,8 +1,10 @@
 // `flsim eval` and `flsim eval merge`: the paper's localization and tracking experiments
 // (Sec. IV) on flsim's plant, side by side with its Table I, plus a sweep. Thin: flags and
 // config -> flsim/eval.
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +21,13 @@ namespace fs = std::filesystem;
 
 namespace flsim::cli {
 namespace {
+
+// The threads the runs use: the cores, or fewer under --threads (a tbb::global_control limit,
+// which the arena's max_concurrency() does not report).
+int workerThreads() {
+  return std::min(tbb::this_task_arena::max_concurrency(),
+                  int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+}
 
 struct EvalArgs {
   std::string config, out, missions, modes, methods, shard, sonar, missions_dir;
@@ -83,7 +92,7 @@ void runEval(const EvalArgs& a) {
               (jobs + size_t(shard.count) - 1 - size_t(shard.index)) / size_t(shard.count), config.modes.size(),
               config.methods.size(), config.missions.size(), config.runs,
               config.sweep.enabled ? ", plus the sweep" : "", shard.count > 1 ? (", shard " + a.shard).c_str() : "",
-              tbb::this_task_arena::max_concurrency());
+              workerThreads());
   std::fflush(stdout);
   // Progress on stderr: a line every 10 s and at the end (runs finish in any order).
   std::mutex mutex;
@@ -105,7 +114,7 @@ void runEval(const EvalArgs& a) {
     return;
   }
   const EvalResults joined = joinShards({std::move(result)}, {a.out});
-  writeEvalOutputs(joined, out, {{"wall_time_s", wall}, {"threads", tbb::this_task_arena::max_concurrency()}});
+  writeEvalOutputs(joined, out, {{"wall_time_s", wall}, {"threads", workerThreads()}});
   out.commit();
   printTable(joined);
   double render = 0.0;

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "flsim/util/error.h"
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   app.set_version_flag("--version", FLSIM_VERSION);
   flsim::cli::addRegisteredCommands(app);
+  flsim::cli::rejectEmptyValues(app);
 
   std::unique_ptr<tbb::global_control> limit;
   app.parse_complete_callback([&] {
@@ -31,7 +33,8 @@ int main(int argc, char** argv) {
     std::string line = e.what();
     std::replace(line.begin(), line.end(), '\n', ' ');
     std::string command = "flsim";
-    for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
+    for (std::vector<CLI::App*> subs = app.get_subcommands(); !subs.empty(); subs = subs.front()->get_subcommands())
+      command += " " + subs.front()->get_name();
     std::cerr << "flsim: error: " << line << " (" << command << " --help lists the options)\n";
     return 2;
   } catch (const flsim::Error& e) {

@@ -72,6 +72,15 @@ CLI::Validator wholeNumber(unsigned long long max) {
       "", "whole number");
 }
 
+void rejectEmptyValues(CLI::App& app) {
+  static const CLI::Validator non_empty(
+      [](const std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); }, "",
+      "non-empty");
+  for (CLI::Option* opt : app.get_options())
+    if (opt->get_items_expected_max() > 0) opt->check(non_empty);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) rejectEmptyValues(*sub);
+}
+
 void checkDestination(const std::string& path, const std::string& flag) {
   namespace fs = std::filesystem;
   const fs::path parent = fs::path(path).parent_path();

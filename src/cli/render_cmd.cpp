@@ -23,7 +23,7 @@ Pose3 parsePoseFlag(const std::string& text, const std::string& flag) {
     if (!std::isfinite(x)) throw Error(flag + ": value " + std::to_string(v.size() + 1) + " is not finite: " + item);
     v.push_back(x);
   }
-  if (v.size() != 4 && v.size() != 6)
+  if ((v.size() != 4 && v.size() != 6) || text.back() == ',')
     throw Error(flag + ": expected x,y,z,yaw_deg or x,y,z,yaw_deg,roll_deg,pitch_deg, got '" + text + "'");
   Pose3 p;
   p.x = v[0], p.y = v[1], p.z = v[2], p.yaw = degToRad(v[3]);

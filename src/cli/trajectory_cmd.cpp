@@ -26,6 +26,15 @@ struct TrajectoryArgs {
   uint64_t seed{1};
 };
 
+// Whether two paths name one file: the same after making them absolute and resolving symbolic
+// links ("gt.tum" and "./w/../gt.tum", or a link to the other).
+bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  const fs::path pa = fs::weakly_canonical(fs::absolute(a, ec), ec);
+  const fs::path pb = fs::weakly_canonical(fs::absolute(b, ec), ec);
+  return pa == pb;
+}
+
 void runTrajectory(const TrajectoryArgs& a) {
   // Everything that can fail on input is checked before any output exists.
   trajectoryFormatFor(a.out);
@@ -33,7 +42,7 @@ void runTrajectory(const TrajectoryArgs& a) {
   if (!a.dr.empty()) {
     trajectoryFormatFor(a.dr);
     checkDestination(a.dr, "--dr");
-    require(fs::path(a.dr).lexically_normal() != fs::path(a.out).lexically_normal(), "--dr: same file as --out");
+    require(!sameFile(a.dr, a.out), "--dr: " + a.dr + ": the same file as --out " + a.out);
   }
   if (!a.plot.empty()) {
     require(fs::path(a.plot).extension() == ".png", "--plot: " + a.plot + ": expected a .png file");

@@ -64,15 +64,22 @@ void DatasetConfig::validate(const std::string& where) const {
     require(n * n <= 4e6, key(where, "grid") + ": max_distance_m / spacing_m gives more than 4 million grid points");
   }
   require(!g.altitudes_m.empty(), key(where, "grid.altitudes_m") + ": needs at least one altitude");
-  for (size_t i = 0; i < g.altitudes_m.size(); ++i)
-    require(std::isfinite(g.altitudes_m[i]) && g.altitudes_m[i] > 0.0,
-            key(where, "grid.altitudes_m[" + std::to_string(i) + "]") + ": must be > 0, got " +
-                formatNumber(g.altitudes_m[i]));
+  for (size_t i = 0; i < g.altitudes_m.size(); ++i) {
+    const std::string at = key(where, "grid.altitudes_m[" + std::to_string(i) + "]");
+    require(std::isfinite(g.altitudes_m[i]) && g.altitudes_m[i] > 0.0 && g.altitudes_m[i] <= 1000.0,
+            at + ": must be in (0, 1000], got " + formatNumber(g.altitudes_m[i]));
+    for (size_t k = 0; k < i; ++k)  // (the same poses twice, under two names)
+      require(g.altitudes_m[k] != g.altitudes_m[i], at + ": " + formatNumber(g.altitudes_m[i]) + " given twice");
+  }
   require(!g.view_offsets_rad.empty(), key(where, "grid.view_offsets_deg") + ": needs at least one view");
-  for (size_t i = 0; i < g.view_offsets_rad.size(); ++i)
+  for (size_t i = 0; i < g.view_offsets_rad.size(); ++i) {
+    const std::string at = key(where, "grid.view_offsets_deg[" + std::to_string(i) + "]");
     require(std::isfinite(g.view_offsets_rad[i]) && std::abs(g.view_offsets_rad[i]) < kPi,
-            key(where, "grid.view_offsets_deg[" + std::to_string(i) + "]") + ": must be in (-180, 180), got " +
-                formatNumber(radToDeg(g.view_offsets_rad[i])));
+            at + ": must be in (-180, 180), got " + formatNumber(radToDeg(g.view_offsets_rad[i])));
+    for (size_t k = 0; k < i; ++k)
+      require(g.view_offsets_rad[k] != g.view_offsets_rad[i],
+              at + ": " + formatNumber(radToDeg(g.view_offsets_rad[i])) + " given twice");
+  }
   require(std::isfinite(g.vehicle_radius_m) && g.vehicle_radius_m >= 0.0 && g.vehicle_radius_m <= 50.0,
           key(where, "grid.vehicle_radius_m") + ": must be in [0, 50], got " + formatNumber(g.vehicle_radius_m));
 
@@ -193,6 +200,7 @@ DatasetConfig parseDatasetConfig(const YAML::Node& node, const std::string& wher
   if (top.has("assets")) {
     const YAML::Node list = top.child("assets");
     if (!list.IsSequence()) throw Error(top.where("assets") + ": expected a list of asset names");
+    if (list.size() == 0) throw Error(top.where("assets") + ": empty list (leave the key out for every asset)");
     for (size_t i = 0; i < list.size(); ++i) {
       if (!list[i].IsScalar()) throw Error(top.where("assets") + "[" + std::to_string(i) + "]: expected a name");
       c.assets.push_back(list[i].Scalar());

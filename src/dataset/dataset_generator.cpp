@@ -27,6 +27,7 @@
 #include "flsim/util/error.h"
 #include "flsim/util/hash.h"
 #include "flsim/util/image_io.h"
+#include "flsim/util/json_reason.h"
 #include "flsim/util/staged_output.h"
 
 #ifndef FLSIM_VERSION
@@ -177,6 +178,16 @@ std::vector<std::string> stringList(const json& a) {
   return v;
 }
 
+// The shard a run.json names ("?" if it names none).
+std::string shardOf(const std::string& run_bytes) {
+  try {
+    const json j = json::parse(run_bytes);
+    if (j.is_object() && j.contains("shard") && j.at("shard").is_string()) return j.at("shard").get<std::string>();
+  } catch (const json::exception&) {
+  }
+  return "?";
+}
+
 Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& final_root, ShardSpec shard) {
   Assembly out;
   const json& poses = plan.at("poses");
@@ -211,31 +222,35 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
     std::string bytes;
     if (!readFileIfExists(io_root / kStateDir / "parts" / (name + ".json"), bytes)) continue;
     ++out.finished;
-    json meta;
+    const fs::path part = io_root / kStateDir / "parts" / (name + ".json");
     try {
-      meta = json::parse(bytes);
+      json meta = json::parse(bytes);
+      if (meta.contains("dropped")) {
+        ++dropped[meta.at("dropped").get<std::string>()];
+        continue;
+      }
+      const std::string split = meta.at("split").get<std::string>();
+      const size_t s = size_t(std::find(kSplitNames, kSplitNames + kNumSplits, split) - kSplitNames);
+      if (s >= size_t(kNumSplits)) throw Error(part.string() + ": corrupt fragment: split \"" + split + "\"");
+      ++images[s];
+      const int rc = meta.at("region_class").get<int>();
+      if (rc >= 0 && size_t(rc) < region.size()) ++regions[s][size_t(rc)];
+      const int nobj = meta.at("objects").get<int>();
+      if (nobj == 0 && rc == kNoneClass) ++none_images[s];
+      for (const auto& a : meta.at("assets")) {
+        if (a.at("status").get<std::string>() == "written") {
+          const size_t c = a.at("class_id").get<size_t>();
+          if (c >= detect.size()) throw Error(part.string() + ": corrupt fragment: class " + std::to_string(c));
+          ++objects[s][c];
+        }
+        if (!a.at("iou_pose_pixels").is_null()) ious.push_back(a.at("iou_pose_pixels").get<double>());
+      }
+      metadata += bytes;
+      candidates.push_back({hashKeys(seed, fnv1a64(name), 0x70726576ULL), lines.size(), nobj > 0});
+      lines.push_back(std::move(meta));
     } catch (const json::exception& e) {
-      throw Error((io_root / kStateDir / "parts" / (name + ".json")).string() + ": corrupt fragment: " + e.what());
+      throw Error(part.string() + ": corrupt fragment: " + jsonReason(e));
     }
-    if (meta.contains("dropped")) {
-      ++dropped[meta.at("dropped").get<std::string>()];
-      continue;
-    }
-    const std::string split = meta.at("split").get<std::string>();
-    const size_t s = size_t(std::find(kSplitNames, kSplitNames + kNumSplits, split) - kSplitNames);
-    if (s >= size_t(kNumSplits)) throw Error(name + ": bad split in fragment");
-    ++images[s];
-    const int rc = meta.at("region_class").get<int>();
-    if (rc >= 0 && size_t(rc) < region.size()) ++regions[s][size_t(rc)];
-    const int nobj = meta.at("objects").get<int>();
-    if (nobj == 0 && rc == kNoneClass) ++none_images[s];
-    for (const auto& a : meta.at("assets")) {
-      if (a.at("status").get<std::string>() == "written") ++objects[s][a.at("class_id").get<size_t>()];
-      if (!a.at("iou_pose_pixels").is_null()) ious.push_back(a.at("iou_pose_pixels").get<double>());
-    }
-    metadata += bytes;
-    candidates.push_back({hashKeys(seed, fnv1a64(name), 0x70726576ULL), lines.size(), nobj > 0});
-    lines.push_back(std::move(meta));
   }
   out.complete = out.finished == out.planned;
 
@@ -376,6 +391,10 @@ DatasetGenerator::DatasetGenerator(const Scene& scene, const SonarConfig& sonar,
   for (double a : config_.grid.altitudes_m) mean_alt += a / double(config_.grid.altitudes_m.size());
   renderer_ = std::make_unique<SonarRenderer>(*rays_, sonar_, scene.description.water, -(scene.seabedZ() + mean_alt));
   plan_ = planPoses(scene, *rays_, sonar_, config_);
+  require(!plan_.poses.empty(), (config_.source.empty() ? std::string("dataset") : config_.source) +
+                                    ": grid: no pose to render (grid.spacing_m " +
+                                    formatNumber(config_.grid.spacing_m) +
+                                    " leaves no grid point in reach of an asset, or every one was discarded)");
 
   const json sonar_json = sonarConfigJson(sonar_);
   sonar_hash_ = hex64(fnv1a64(sonar_json.dump()));
@@ -485,9 +504,7 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
       writeFileAtomic(state / "run.json", run_bytes);
     }
     if (run_bytes != runJson(shard))
-      throw Error(out.string() + ": was written as shard " +
-                  (run_bytes.empty() ? std::string("?") : json::parse(run_bytes).value("shard", "?")) +
-                  ", resume it with the same --shard");
+      throw Error(out.string() + ": was written as shard " + shardOf(run_bytes) + ", resume it with the same --shard");
   }
   DirectoryLock lock(out);
   if (opt.resume)  // a killed run can leave temporaries; finished files are never torn
@@ -623,6 +640,7 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
 
 RunSummary mergeDatasetShards(const fs::path& out_arg, const std::vector<fs::path>& shards) {
   if (shards.empty()) throw Error("dataset merge: no shard directories given");
+  if (out_arg.empty()) throw Error("dataset merge: empty output path");
   const fs::path out = fs::absolute(out_arg).lexically_normal();
   std::error_code ec;
   if (fs::exists(out, ec) && (!fs::is_directory(out, ec) || !fs::is_empty(out, ec)))
@@ -640,7 +658,11 @@ RunSummary mergeDatasetShards(const fs::path& out_arg, const std::vector<fs::pat
       throw Error(dir.string() + ": comes from a different config or seed than " + shards[0].string());
     if (!readFileIfExists(dir / kStateDir / "run.json", run_bytes))
       throw Error(dir.string() + ": " + kStateDir + "/run.json missing");
-    specs.push_back(parseShard(json::parse(run_bytes).at("shard").get<std::string>(), dir.string()));
+    try {
+      specs.push_back(parseShard(json::parse(run_bytes).at("shard").get<std::string>(), dir.string()));
+    } catch (const json::exception& e) {
+      throw Error((dir / kStateDir / "run.json").string() + ": corrupt: " + jsonReason(e));
+    }
   }
   const int n = specs[0].count;
   std::vector<int> seen(size_t(n), -1);
@@ -676,16 +698,21 @@ RunSummary mergeDatasetShards(const fs::path& out_arg, const std::vector<fs::pat
       ++missing;
       continue;
     }
-    const json meta = json::parse(bytes);
-    if (!meta.contains("dropped"))
-      for (const char* key : {"file", "label_file", "dota_file", "classify_file"}) {
-        if (meta.at(key).is_null()) continue;
-        const std::string rel = meta.at(key).get<std::string>();
-        const fs::path dst = root / rel;
-        if (made.insert(dst.parent_path().string()).second) makeDirs(dst.parent_path());
-        if (!fs::exists(dir / rel, ec)) throw Error((dir / rel).string() + ": missing (the shard is damaged)");
-        linkOrCopy(dir / rel, dst, nullptr);
-      }
+    std::vector<std::string> files;  // the image's files, relative to the dataset's root
+    try {
+      const json meta = json::parse(bytes);
+      if (!meta.contains("dropped"))
+        for (const char* key : {"file", "label_file", "dota_file", "classify_file"})
+          if (!meta.at(key).is_null()) files.push_back(meta.at(key).get<std::string>());
+    } catch (const json::exception& e) {
+      throw Error(part.string() + ": corrupt fragment: " + jsonReason(e));
+    }
+    for (const std::string& rel : files) {
+      const fs::path dst = root / rel;
+      if (made.insert(dst.parent_path().string()).second) makeDirs(dst.parent_path());
+      if (!fs::exists(dir / rel, ec)) throw Error((dir / rel).string() + ": missing (the shard is damaged)");
+      linkOrCopy(dir / rel, dst, nullptr);
+    }
     writeFileAtomic(root / kStateDir / "parts" / (name + ".json"), bytes);
   }
   if (missing > 0)

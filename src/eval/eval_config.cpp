@@ -37,6 +37,8 @@ std::vector<std::string> splitList(const std::string& text, const std::string& w
     out.push_back(item);
   }
   require(!out.empty(), what + ": empty list");
+  require(text.find_last_not_of(" \t") == std::string::npos || text[text.find_last_not_of(" \t")] != ',',
+          what + ": empty item in '" + text + "'");  // (getline yields none after a trailing comma)
   return out;
 }
 

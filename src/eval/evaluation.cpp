@@ -16,6 +16,7 @@
 #include "flsim/util/error.h"
 #include "flsim/util/hash.h"
 #include "flsim/util/image_io.h"
+#include "flsim/util/json_reason.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -128,6 +129,8 @@ RunOutcome outcomeFromJson(const json& j) {
   s.distance_m = j.at("samples_distance_m").get<std::vector<double>>();
   s.position_error_m = j.at("samples_position_error_m").get<std::vector<double>>();
   s.yaw_error_rad = j.at("samples_yaw_error_rad").get<std::vector<double>>();
+  require(s.position_error_m.size() == s.distance_m.size() && s.yaw_error_rad.size() == s.distance_m.size(),
+          "malformed: run " + std::to_string(o.job) + ": its sample lists differ in length");
   o.final_position_error_m = j.at("final_position_error_m").get<double>();
   o.final_yaw_error_rad = j.at("final_yaw_error_rad").get<double>();
   o.max_position_error_m = j.at("max_position_error_m").get<double>();
@@ -461,27 +464,36 @@ ShardResult readShard(const fs::path& dir) {
   try {
     j = json::parse(readFile(file));
   } catch (const json::exception& e) {
-    throw Error(file.string() + ": " + e.what());
+    throw Error(file.string() + ": not JSON: " + jsonReason(e));
   }
-  require(j.value("format", "") == "flsim-eval-shard-1", file.string() + ": unknown format");
+  require(j.is_object() && j.value("format", "") == "flsim-eval-shard-1", file.string() + ": unknown format");
   ShardResult s;
   try {
     s.shard = parseShard(j.at("shard").get<std::string>(), file.string() + ": shard");
     s.plan = planFromJson(j.at("plan"), file.string());
-    for (const json& o : j.at("outcomes")) s.outcomes.push_back(outcomeFromJson(o));
+    for (const json& o : j.at("outcomes")) {
+      try {
+        s.outcomes.push_back(outcomeFromJson(o));
+      } catch (const Error& e) {
+        throw Error(file.string() + ": " + e.what());
+      }
+    }
     for (const json& e : j.at("examples")) {
       ExampleFigure x;
       x.mission = e.at("mission").get<size_t>();
       x.failed = e.at("failed").get<bool>();
       x.rank = e.at("rank").get<long>();
       x.job = e.at("job").get<size_t>();
+      require(x.mission < s.plan.missions.size(), file.string() + ": malformed: example of mission " +
+                                                      std::to_string(x.mission) + " of " +
+                                                      std::to_string(s.plan.missions.size()));
       x.png = readFile(dir / e.at("file").get<std::string>());
       s.examples.push_back(std::move(x));
     }
     s.render_time_s = j.at("render_time_s").get<std::vector<double>>();
     s.runs_time_s = j.at("runs_time_s").get<double>();
   } catch (const json::exception& e) {
-    throw Error(file.string() + ": malformed: " + e.what());
+    throw Error(file.string() + ": malformed: " + jsonReason(e));
   }
   return s;
 }

@@ -40,14 +40,16 @@ double MissionOptions::effectiveInitRadius() const {
 
 void MissionOptions::validate(const std::string& where) const {
   require(particles <= 10'000'000, where + ".particles: at most 10000000, got " + std::to_string(particles));
-  require(std::isfinite(init_radius_m), where + ".init_radius_m: must be finite");
+  require(init_radius_m < 0.0 || init_radius_m <= 1e5,  // (< 0: the mode's default)
+          where + ".init.radius_m: must be in [0, 100000], got " + formatNumber(init_radius_m));
   require(std::isfinite(tracking_yaw_half_width_rad) && tracking_yaw_half_width_rad >= 0.0 &&
               tracking_yaw_half_width_rad <= kPi,
-          where + ".tracking_yaw_half_width: must be in [0, pi], got " + formatNumber(tracking_yaw_half_width_rad));
+          where + ".init.yaw_half_width_deg: must be in [0, 180], got " +
+              formatNumber(radToDeg(tracking_yaw_half_width_rad)));
   require(std::isfinite(converged_error_m) && converged_error_m > 0.0,
           where + ".converged_error_m: must be > 0, got " + formatNumber(converged_error_m));
   require(std::isfinite(converged_yaw_rad) && converged_yaw_rad > 0.0,
-          where + ".converged_yaw: must be > 0, got " + formatNumber(converged_yaw_rad));
+          where + ".convergence.yaw_deg: must be > 0, got " + formatNumber(radToDeg(converged_yaw_rad)));
   require(particle_snapshots >= 0 && particle_snapshots <= 100,
           where + ".particle_snapshots: must be in [0, 100], got " + std::to_string(particle_snapshots));
   require(snapshot_max_particles >= 1, where + ".snapshot_max_particles: must be >= 1");

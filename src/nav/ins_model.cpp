@@ -30,10 +30,6 @@ std::string join(const std::string& where, const char* key) {
   return where + (file_level ? " " : ".") + key;
 }
 
-void requireNonNegative(double v, const std::string& where) {
-  require(std::isfinite(v) && v >= 0.0, where + ": must be a finite number >= 0, got " + formatNumber(v));
-}
-
 // A first-order Gauss-Markov process started from its stationary distribution.
 struct GaussMarkov {
   double phi{1.0}, drive{0.0}, value{0.0};
@@ -48,16 +44,20 @@ struct GaussMarkov {
 }  // namespace
 
 void InsConfig::validate(const std::string& where) const {
-  requireNonNegative(velocity_noise_mps, join(where, "velocity_noise_mps"));
-  requireNonNegative(velocity_bias_mps, join(where, "velocity_bias_mps"));
-  require(std::isfinite(velocity_bias_tau_s) && velocity_bias_tau_s > 0.0,
-          join(where, "velocity_bias_tau_s") + ": must be a positive number, got " + formatNumber(velocity_bias_tau_s));
-  requireNonNegative(heading_noise_rad, join(where, "heading_noise_deg"));
-  requireNonNegative(heading_bias_rad, join(where, "heading_bias_deg"));
-  require(std::isfinite(heading_bias_tau_s) && heading_bias_tau_s > 0.0,
-          join(where, "heading_bias_tau_s") + ": must be a positive number, got " + formatNumber(heading_bias_tau_s));
-  requireNonNegative(depth_noise_m, join(where, "depth_noise_m"));
-  requireNonNegative(altitude_noise_m, join(where, "altitude_noise_m"));
+  // Finite and >= 0, and below what could still describe an INS/DVL (far above, the dead
+  // reckoning is numbers, not a trajectory).
+  requireInRange(velocity_noise_mps, 0.0, 10.0, join(where, "velocity_noise_mps"));
+  requireInRange(velocity_bias_mps, 0.0, 10.0, join(where, "velocity_bias_mps"));
+  require(velocity_bias_tau_s > 0.0,
+          join(where, "velocity_bias_tau_s") + ": must be > 0, got " + formatNumber(velocity_bias_tau_s));
+  requireInRange(velocity_bias_tau_s, 0.0, 1e7, join(where, "velocity_bias_tau_s"));
+  requireInRange(radToDeg(heading_noise_rad), 0.0, 90.0, join(where, "heading_noise_deg"));
+  requireInRange(radToDeg(heading_bias_rad), 0.0, 90.0, join(where, "heading_bias_deg"));
+  require(heading_bias_tau_s > 0.0,
+          join(where, "heading_bias_tau_s") + ": must be > 0, got " + formatNumber(heading_bias_tau_s));
+  requireInRange(heading_bias_tau_s, 0.0, 1e7, join(where, "heading_bias_tau_s"));
+  requireInRange(depth_noise_m, 0.0, 100.0, join(where, "depth_noise_m"));
+  requireInRange(altitude_noise_m, 0.0, 100.0, join(where, "altitude_noise_m"));
 }
 
 std::vector<InsSample> simulateIns(const Trajectory& trajectory, const InsConfig& config, uint64_t seed,

@@ -97,21 +97,29 @@ MissionLeg parseLeg(const YAML::Node& node, const std::string& where) {
 
 }  // namespace
 
+// Bounds on what a mission describes: an AUV's motion, around a plant (far outside them, the
+// trajectory's sampling runs out of memory or precision).
+constexpr double kMaxCoordinateM = 1e5;
+
 void MotionLimits::validate(const std::string& where) const {
   requirePositive(max_speed_mps, join(where, "max_speed_mps"));
-  requirePositive(max_turn_rate_rad_s, join(where, "max_turn_rate_deg_s"));
+  requireInRange(max_speed_mps, 0.0, 20.0, join(where, "max_speed_mps"));
+  requireInRange(radToDeg(max_turn_rate_rad_s), 0.1, 360.0, join(where, "max_turn_rate_deg_s"));
   requirePositive(max_accel_mps2, join(where, "max_accel_mps2"));
-  requirePositive(max_turn_accel_rad_s2, join(where, "max_turn_accel_deg_s2"));
+  requireInRange(max_accel_mps2, 0.0, 10.0, join(where, "max_accel_mps2"));
+  requireInRange(radToDeg(max_turn_accel_rad_s2), 0.1, 3600.0, join(where, "max_turn_accel_deg_s2"));
 }
 
 void Mission::validate() const {
   const std::string w = prefix(source);
-  require(std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(start.yaw),
-          join(w, "start") + ": must be finite");
+  requireInRange(start.x, -kMaxCoordinateM, kMaxCoordinateM, join(w, "start.x"));
+  requireInRange(start.y, -kMaxCoordinateM, kMaxCoordinateM, join(w, "start.y"));
+  requireInRange(radToDeg(start.yaw), -360.0, 360.0, join(w, "start.yaw_deg"));
   requirePositive(cruise_speed_mps, join(w, "cruise_speed_mps"));
   requirePositive(ins_rate_hz, join(w, "ins_rate_hz"));
   requirePositive(sonar_rate_hz, join(w, "sonar_rate_hz"));
   requirePositive(altitude_m, join(w, "altitude_m"));
+  requireInRange(altitude_m, 0.0, 1000.0, join(w, "altitude_m"));
   limits.validate(join(w, "limits"));
   ins.validate(join(w, "ins"));
   require(cruise_speed_mps <= limits.max_speed_mps,
@@ -130,12 +138,14 @@ void Mission::validate() const {
     if (leg.type == LegType::kInspect) {
       require(!leg.asset.empty(), lw + ".inspect.asset: must not be empty");
       requirePositive(leg.standoff_m, lw + ".inspect.standoff_m");
+      requireInRange(leg.standoff_m, 0.0, 1000.0, lw + ".inspect.standoff_m");
       require(leg.corner_radius_m >= 0.0 && leg.corner_radius_m <= leg.standoff_m,
               lw + ".inspect.corner_radius_m: must be in [0, standoff_m = " + formatNumber(leg.standoff_m) + "], got " +
                   formatNumber(leg.corner_radius_m));
       require(leg.laps >= 1, lw + ".inspect.laps: must be >= 1, got " + std::to_string(leg.laps));
     } else if (leg.type == LegType::kGoto) {
-      require(std::isfinite(leg.target_m.x()) && std::isfinite(leg.target_m.y()), lw + ".goto: target must be finite");
+      requireInRange(leg.target_m.x(), -kMaxCoordinateM, kMaxCoordinateM, lw + ".goto.x");
+      requireInRange(leg.target_m.y(), -kMaxCoordinateM, kMaxCoordinateM, lw + ".goto.y");
     }
   }
 }
@@ -145,6 +155,9 @@ int Mission::insSamplesPerSonarFrame() const {
 }
 
 void Mission::checkAgainst(const Scene& scene) const {
+  require(scene.seabedZ() + altitude_m < 0.0, join(prefix(source), "altitude_m") + ": " + formatNumber(altitude_m) +
+                                                  " m puts the vehicle above the sea surface (the seabed is " +
+                                                  formatNumber(-scene.seabedZ()) + " m deep)");
   for (const MissionLeg& leg : legs) {
     if (leg.type != LegType::kInspect) continue;
     bool found = false;

@@ -2,15 +2,13 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "flsim/util/error.h"
 
 namespace flsim {
 namespace {
 
-void finiteNonNegative(double v, const std::string& where, const char* field) {
-  require(std::isfinite(v) && v >= 0.0, where + "." + field + ": must be a finite number >= 0, got " + formatNumber(v));
-}
 void finitePositive(double v, const std::string& where, const char* field) {
   require(std::isfinite(v) && v > 0.0, where + "." + field + ": must be a finite number > 0, got " + formatNumber(v));
 }
@@ -18,12 +16,12 @@ void finitePositive(double v, const std::string& where, const char* field) {
 }  // namespace
 
 void MotionNoise::validate(const std::string& where) const {
-  finiteNonNegative(alpha1, where, "alpha1");
-  finiteNonNegative(alpha2, where, "alpha2");
-  finiteNonNegative(alpha3, where, "alpha3");
-  finiteNonNegative(alpha4, where, "alpha4");
-  finiteNonNegative(min_translation_std_m, where, "min_translation_std_m");
-  finiteNonNegative(min_rotation_std_rad, where, "min_rotation_std_rad");
+  // Bounded as well: far above, the particles' poses overflow to inf and NaN.
+  for (const auto& [alpha, field] : {std::pair{alpha1, ".alpha1"}, std::pair{alpha2, ".alpha2"},
+                                     std::pair{alpha3, ".alpha3"}, std::pair{alpha4, ".alpha4"}})
+    requireInRange(alpha, 0.0, 100.0, where + field);
+  requireInRange(min_translation_std_m, 0.0, 1000.0, where + ".min_translation_std_m");
+  requireInRange(radToDeg(min_rotation_std_rad), 0.0, 180.0, where + ".min_rotation_std_deg");
 }
 
 double SadParams::cap() const {
@@ -44,8 +42,8 @@ void PrecParams::validate(const std::string& where) const {
 void ResampleParams::validate(const std::string& where) const {
   require(std::isfinite(ess_threshold) && ess_threshold > 0.0 && ess_threshold <= 1.0,
           where + ".ess_threshold: must be in (0, 1], got " + formatNumber(ess_threshold));
-  finiteNonNegative(roughen_xy_m, where, "roughen_xy_m");
-  finiteNonNegative(roughen_yaw_rad, where, "roughen_yaw_rad");
+  requireInRange(roughen_xy_m, 0.0, 1000.0, where + ".roughen_xy_m");
+  requireInRange(radToDeg(roughen_yaw_rad), 0.0, 180.0, where + ".roughen_yaw_deg");
 }
 
 void RecoveryParams::validate(const std::string& where) const {
@@ -55,6 +53,7 @@ void RecoveryParams::validate(const std::string& where) const {
           where + ".alpha_fast: must be in (alpha_slow, 1), got " + formatNumber(alpha_fast));
   require(std::isfinite(centre_m.x()) && std::isfinite(centre_m.y()), where + ".centre_m: must be finite");
   finitePositive(radius_m, where, "radius_m");
+  requireInRange(radius_m, 0.0, 1e5, where + ".radius_m");
 }
 
 void OrbitParams::validate(const std::string& where) const {
@@ -71,13 +70,13 @@ void SensorResetParams::validate(const std::string& where) const {
           where + ".max_fraction: must be in (0, 1], got " + formatNumber(max_fraction));
   require(std::isfinite(center_std_px) && center_std_px >= 0.0,
           where + ".center_std_px: must be a finite number >= 0, got " + formatNumber(center_std_px));
-  require(std::isfinite(angle_std_rad) && angle_std_rad >= 0.0,
-          where + ".angle_std_rad: must be a finite number >= 0, got " + formatNumber(angle_std_rad));
+  requireInRange(radToDeg(angle_std_rad), 0.0, 180.0, where + ".angle_std_deg");
 }
 
 void KldParams::validate(const std::string& where) const {
   finitePositive(bin_xy_m, where, "bin_xy_m");
-  finitePositive(bin_yaw_rad, where, "bin_yaw_rad");
+  require(bin_yaw_rad > 0.0, where + ".bin_yaw_deg: must be > 0, got " + formatNumber(radToDeg(bin_yaw_rad)));
+  requireInRange(radToDeg(bin_yaw_rad), 0.0, 360.0, where + ".bin_yaw_deg");
   finitePositive(error, where, "error");
   finitePositive(z, where, "z");
   require(min_particles >= 1, where + ".min_particles: must be >= 1, got " + std::to_string(min_particles));
@@ -88,8 +87,8 @@ void KldParams::validate(const std::string& where) const {
 
 void EstimateParams::validate(const std::string& where) const {
   finitePositive(cell_xy_m, where, "cell_xy_m");
-  require(std::isfinite(cell_yaw_rad) && cell_yaw_rad > 0.0 && cell_yaw_rad <= 3.14159265358979323846,
-          where + ".cell_yaw_rad: must be in (0, pi], got " + formatNumber(cell_yaw_rad));
+  require(std::isfinite(cell_yaw_rad) && cell_yaw_rad > 0.0 && cell_yaw_rad <= kPi,
+          where + ".cell_yaw_deg: must be in (0, 180], got " + formatNumber(radToDeg(cell_yaw_rad)));
   require(max_modes >= 1, where + ".max_modes: must be >= 1, got " + std::to_string(max_modes));
 }
 

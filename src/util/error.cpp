@@ -13,4 +13,9 @@ std::string formatNumber(double value) {
   return buf;
 }
 
+void requireInRange(double value, double lo, double hi, const std::string& where) {
+  require(std::isfinite(value) && value >= lo && value <= hi,
+          where + ": must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(value));
+}
+
 }  // namespace flsim

@@ -158,8 +158,9 @@ void writeFileAtomic(const fs::path& path, const std::string& bytes) {
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {
+    const std::string why = ec.message();  // before the clean-up resets `ec`
     fs::remove(tmp, ec);
-    throw Error(path.string() + ": cannot rename temporary file: " + ec.message());
+    throw Error(path.string() + ": cannot rename temporary file: " + why);
   }
 }
 

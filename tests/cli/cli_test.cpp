@@ -285,6 +285,10 @@ TEST_F(Cli, BadFlagsGiveOneLineAndExitCode2) {
       {"eval --runs -5 --out " + quote(out.string()), {"--runs", "-5"}},            // was ignored
       {"mission --mission scenes/mission1.yaml --out " + quote(out.string()) + " --particles -1", {"--particles"}},
       {"validate-projection --max-px nan", {"--max-px", "nan"}},
+      {"mission --mission scenes/mission1.yaml --out " + quote(out.string()) + " --mode ''", {"--mode", "empty"}},
+      {"dataset merge --out ''", {"--out", "empty", "flsim dataset merge --help"}},
+      {"eval --missions 1, --out " + quote(out.string()), {"--missions", "empty item", "1,"}},
+      {render("scenes/plant.yaml", "1,2,3,4,", out), {"--pose", "1,2,3,4,"}},
       {good + " --bogus", {"--bogus"}},
       {"render --scene scenes/plant.yaml --pose -10,-4,-26,20", {"--out"}},
       {"mission --mission scenes/mission1.yaml --out " + quote(out.string()) + " --seed -3", {"--seed", "-3"}},

@@ -107,6 +107,10 @@ TEST(DatasetConfig, RejectsImpossibleValuesNamingTheKey) {
       {"output: {png_level: 12}", "output.png_level"},
       {"seed: -3", "seed"},
       {"assets: manifold", "assets"},
+      {"assets: []", "assets"},                                // (was: every asset)
+      {"grid: {altitudes_m: [3, 3]}", "grid.altitudes_m[1]"},  // (was: each pose twice)
+      {"grid: {view_offsets_deg: [0, 0]}", "grid.view_offsets_deg[1]"},
+      {"grid: {altitudes_m: [1e6]}", "grid.altitudes_m[0]"},
   };
   for (const auto& [yaml, key] : cases) {
     const std::string e = errorOf("scene: s.yaml\n" + yaml + "\n");

@@ -262,6 +262,33 @@ TEST_F(DatasetRun, ResumeAfterAnInterruptionGivesTheSameBytes) {
   fs::remove_all(dir);
 }
 
+// A damaged fragment (valid JSON of the wrong shape) is named as such, not an internal error.
+TEST_F(DatasetRun, DamagedFragmentIsNamedOnResume) {
+  for (const char* damage : {"{}", "[]",
+                             "{\"split\": \"train\", \"region_class\": 0, \"objects\": 1, "
+                             "\"assets\": [{\"status\": \"written\", \"class_id\": 99, "
+                             "\"iou_pose_pixels\": null}]}"}) {
+    SCOPED_TRACE(damage);
+    const fs::path dir = test::testDir(), d = dir / "ds";
+    RunOptions stop;
+    stop.stop_after = 3;
+    runInto(d, stop);
+    std::vector<fs::path> done;
+    for (const auto& e : fs::directory_iterator(d / ".flsim-dataset" / "parts")) done.push_back(e.path());
+    ASSERT_FALSE(done.empty());
+    writeFileAtomic(done[0], damage);
+    RunOptions resume;
+    resume.resume = true;
+    try {
+      runInto(d, resume);
+      ADD_FAILURE() << "resumed over a damaged fragment";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(done[0].string() + ": corrupt fragment"), std::string::npos) << e.what();
+    }
+    fs::remove_all(dir);
+  }
+}
+
 TEST_F(DatasetRun, ShardsMergeIntoTheBytesOfOneRun) {
   const fs::path dir = test::testDir(), d = dir / "ds";
   runInto(d);

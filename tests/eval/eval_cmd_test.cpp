@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "../support/cli_test.h"
 
@@ -76,6 +77,7 @@ TEST_F(EvalCmd, SameBytesForOneAndTwoThreadsAndAfterShardAndMerge) {
   EXPECT_EQ(j["sweep"]["detector_noise_scale"]["values"].size(), 2u);
   const nlohmann::json t = nlohmann::json::parse(readFile(a / "timing.json"));
   EXPECT_EQ(t["threads"], 2);
+  EXPECT_EQ(nlohmann::json::parse(readFile(b / "timing.json"))["threads"], 1);  // as --threads 1 says
   EXPECT_GT(t["wall_time_s"].get<double>(), 0.0);
   // Flags override the config.
   const fs::path c = dir_ / "c";
@@ -108,6 +110,19 @@ TEST_F(EvalCmd, BadInputGivesOneErrorLineAndNoOutput) {
   // A lone shard cannot be merged.
   ASSERT_EQ(run(config() + " --modes tracking --runs 1 --shard 0/2 --out '" + (dir_ / "s0").string() + "'"), 0) << err_;
   expectCleanError("merge --out '" + out.string() + "' '" + (dir_ / "s0").string() + "'", "shard 1/2 is missing", out);
+  // A damaged shard.json is named, not an internal error or a crash (a run's sample lists of
+  // unequal lengths made the merge read past one).
+  const fs::path shard_json = dir_ / "s0" / "shard.json";
+  const std::string good = readFile(shard_json);
+  nlohmann::json j = nlohmann::json::parse(good);
+  j["outcomes"][0]["samples_distance_m"].push_back(1.0);
+  for (const auto& [bytes, message] : {std::pair{std::string("[]"), std::string("unknown format")},
+                                       std::pair{j.dump(), std::string("sample lists differ in length")},
+                                       std::pair{std::string("{\"format\": "), std::string("not JSON")}}) {
+    std::ofstream(shard_json, std::ios::binary | std::ios::trunc) << bytes;
+    expectCleanError("merge --out '" + out.string() + "' '" + (dir_ / "s0").string() + "'", message, out);
+  }
+  std::ofstream(shard_json, std::ios::binary | std::ios::trunc) << good;
 }
 
 }  // namespace

@@ -200,8 +200,7 @@ TEST(InsModel, RejectsBadConfiguration) {
     c.validate("m.yaml: ins");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("m.yaml: ins.velocity_bias_tau_s: must be a positive number, got 0"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("m.yaml: ins.velocity_bias_tau_s: must be > 0, got 0"), std::string::npos)
         << e.what();
   }
   c = InsConfig{};

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "flsim/scene/scene.h"
 #include "flsim/util/error.h"
 #include "nav_test_util.h"
 
@@ -122,17 +123,52 @@ TEST(Mission, RejectsImpossibleValues) {
                 .find("legs[0].inspect.direction: expected cw or ccw, got 'left'"),
             std::string::npos);
   EXPECT_NE(errorOf(replaced(kGood, "max_turn_rate_deg_s: 8", "max_turn_rate_deg_s: 0"))
-                .find("limits.max_turn_rate_deg_s: must be a positive number, got 0"),
+                .find("limits.max_turn_rate_deg_s: must be in [0.1, 360], got 0"),
             std::string::npos);
   EXPECT_NE(errorOf(replaced(kGood, "velocity_noise_mps: 0.02", "velocity_noise_mps: -1"))
-                .find("ins.velocity_noise_mps: must be a finite number >= 0, got -1"),
+                .find("ins.velocity_noise_mps: must be in [0, 10], got -1"),
             std::string::npos);
+  // Bounded, in the units of the file: far outside, the trajectory's sampling ran out of memory
+  // (a turn rate of 1e-300), precision (a goto 1e12 m away, a yaw of 1e300 deg), or the dead
+  // reckoning became 300-digit numbers.
+  const std::vector<std::pair<std::string, std::string>> bounded = {
+      {replaced(kGood, "max_turn_rate_deg_s: 8", "max_turn_rate_deg_s: 1e-300"),
+       "limits.max_turn_rate_deg_s: must be in [0.1, 360], got 1e-300"},
+      {replaced(kGood, "max_turn_accel_deg_s2: 4", "max_turn_accel_deg_s2: 1e-300"),
+       "limits.max_turn_accel_deg_s2: must be in [0.1, 3600], got 1e-300"},
+      {replaced(kGood, "x: 10, y: -10", "x: 1e12, y: -10"), "legs[1].goto.x: must be in [-100000, 100000]"},
+      {replaced(kGood, "standoff_m: 7", "standoff_m: 1e9"), "legs[0].inspect.standoff_m: must be in [0, 1000]"},
+      {replaced(kGood, "yaw_deg: 40", "yaw_deg: 1e300"), "start.yaw_deg: must be in [-360, 360], got 1e+300"},
+      {replaced(kGood, "heading_bias_deg: 0.3", "heading_bias_deg: -1"),
+       "ins.heading_bias_deg: must be in [0, 90], got -1"},
+      {replaced(kGood, "velocity_noise_mps: 0.02", "velocity_noise_mps: 1e300"),
+       "ins.velocity_noise_mps: must be in [0, 10]"},
+  };
+  for (const auto& [text, message] : bounded)
+    EXPECT_NE(errorOf(text).find(message), std::string::npos) << errorOf(text);
   EXPECT_NE(errorOf(replaced(kGood, "{x: -14, y: -12, yaw_deg: 40}", "{x: -14, yaw_deg: 40}"))
                 .find("start.y: required key is missing"),
             std::string::npos);
   EXPECT_NE(
       errorOf(replaced(kGood, "x: 10, y: -10", "x: ten, y: -10")).find("legs[1].goto.x: expected a number, got 'ten'"),
       std::string::npos);
+}
+
+// An altitude the seabed's depth puts above the sea surface (z > 0) is caught against the scene.
+TEST(Mission, AltitudeAboveTheSurfaceIsRejectedAgainstTheScene) {
+  Scene scene;
+  scene.description.seabed.depth_m = 30.0;
+  Mission m = parse(kGood);
+  m.source = "m.yaml";
+  m.altitude_m = 100.0;
+  try {
+    m.checkAgainst(scene);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("m.yaml: altitude_m: 100 m puts the vehicle above the sea surface"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Mission, RejectsMissingSceneAndLegs) {

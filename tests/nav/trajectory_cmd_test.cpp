@@ -68,6 +68,17 @@ TEST_F(TrajectoryCmd, BadInputFailsWithOneLineAndNoOutput) {
   EXPECT_NE(err_.find("does not exist"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(dir_ / "gt.tum"));
   EXPECT_FALSE(fs::exists(dir_ / "gt.json"));
+
+  // --dr naming --out's file by another path, or through a link, is refused (the dead reckoning
+  // was written over the ground truth).
+  fs::create_directories(dir_ / "w");
+  EXPECT_EQ(run("--mission scenes/mission1.yaml --out " + p("gt.tum") + " --dr " + p("w/../gt.tum")), 2);
+  EXPECT_NE(err_.find("the same file as --out"), std::string::npos) << err_;
+  std::ofstream(dir_ / "gt.tum") << "old\n";
+  fs::create_symlink(dir_ / "gt.tum", dir_ / "dr.tum");
+  EXPECT_EQ(run("--mission scenes/mission1.yaml --out " + p("gt.tum") + " --dr " + p("dr.tum")), 2);
+  EXPECT_NE(err_.find("the same file as --out"), std::string::npos) << err_;
+  EXPECT_EQ(readFile(dir_ / "gt.tum"), "old\n");
 }
 
 }  // namespace

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "flsim/util/error.h"
 
 namespace flsim {
@@ -65,6 +69,17 @@ TEST(PfParamsYaml, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("sensor_reset: {center_std_px: -1}").find("sensor_reset.center_std_px"), std::string::npos);
   EXPECT_NE(errorOf("sensor_reset: {enabled: maybe}").find("enabled"), std::string::npos);
   EXPECT_NE(errorOf("sensor_reset: {fraction: 0.2}").find("fraction"), std::string::npos);
+  // Bounded (far above, the particles' poses overflowed to NaN), and named and given in the
+  // file's units (degrees, not the radians kept).
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"motion: {alpha1: 1e300}", "run.yaml: pf.motion.alpha1: must be in [0, 100], got 1e+300"},
+      {"motion: {min_translation_std_m: 1e300}", "pf.motion.min_translation_std_m: must be in [0, 1000]"},
+      {"motion: {min_rotation_std_deg: -1}", "pf.motion.min_rotation_std_deg: must be in [0, 180], got -1"},
+      {"recovery: {enabled: true, radius_m: 1e300}", "pf.recovery.radius_m: must be in [0, 100000]"},
+      {"estimate: {cell_yaw_deg: 0}", "pf.estimate.cell_yaw_deg: must be in (0, 180], got 0"},
+      {"resample: {roughen_yaw_deg: 200}", "pf.resample.roughen_yaw_deg: must be in [0, 180], got 200"},
+  };
+  for (const auto& [text, message] : cases) EXPECT_NE(errorOf(text).find(message), std::string::npos) << errorOf(text);
 }
 
 TEST(PfParamsYaml, ReadsSensorResetAndTheOutlierCap) {

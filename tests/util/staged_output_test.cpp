@@ -231,5 +231,21 @@ TEST_F(StagedOutputTest, WriteFileAtomicFailureNamesPath) {
   EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt"}));
 }
 
+// A folder where the file goes: the rename fails, and the error says why (it said "Success":
+// the clean-up had reset the error before it was read).
+TEST_F(StagedOutputTest, WriteFileAtomicOntoAFolderSaysWhy) {
+  const fs::path p = base_ / "taken";
+  fs::create_directories(p / "inner");
+  try {
+    writeFileAtomic(p, "x");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(p.string() + ": cannot rename temporary file: "), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("Success"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt", "taken"}));
+}
+
 }  // namespace
 }  // namespace flsim

@@ -21,4 +21,8 @@ inline void require(bool condition, const std::string& what) {
 /// Formats a double for error messages without trailing noise ("0.5", "nan", "-inf").
 std::string formatNumber(double value);
 
+/// Throws Error("<where>: must be in [lo, hi], got <value>") unless `value` is finite and in
+/// [lo, hi]; give `value` in the units the user wrote it in (degrees, not the radians kept).
+void requireInRange(double value, double lo, double hi, const std::string& where);
+
 }  // namespace flsim
