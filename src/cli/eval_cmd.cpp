@@ -86,6 +86,7 @@ void runEval(const EvalArgs& a) {
     setups.push_back(owned.back().get());
   }
   StagedOutput out(a.out);
+  out.requirePlaceable(shard.count > 1 ? std::vector<std::string>{"shard.json"} : evalOutputNames());
 
   const size_t jobs = makeEvalPlan(config, setups).jobs.size();
   std::printf("flsim eval: %zu runs (%zu modes x %zu methods x %zu missions x %zu%s)%s, %d threads\n",

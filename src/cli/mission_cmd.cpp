@@ -41,6 +41,7 @@ void runMissionCommand(const MissionArgs& a) {
   const std::unique_ptr<MissionSetup> setup = loadMissionSetup(a.mission, a.sonar);
 
   StagedOutput out(a.out);
+  out.requirePlaceable(missionOutputNames());
   FrameCallback on_frame;
   if (a.frames)
     on_frame = [&](const FrameView& v) {

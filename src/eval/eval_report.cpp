@@ -697,6 +697,10 @@ std::string reportMarkdown(const EvalResults& r) {
   return s;
 }
 
+std::vector<std::string> evalOutputNames() {
+  return {"results.json", "runs.csv", "samples.csv", "report.md", "timing.json"};
+}
+
 void writeEvalOutputs(const EvalResults& r, StagedOutput& out, const json& extra_timing) {
   writeFileAtomic(out.path("results.json"), resultsJson(r).dump(2) + "\n");
   writeFileAtomic(out.path("runs.csv"), runsCsv(r));

@@ -279,6 +279,10 @@ cv::Mat frameOverlay(const MissionSetup& setup, const FrameView& v) {
   return img;
 }
 
+std::vector<std::string> missionOutputNames() {
+  return {"gt.tum", "est.tum", "dr.tum", "steps.csv", "metrics.json", "map.png", "errors.png"};
+}
+
 void writeMissionOutputs(const MissionSetup& setup, const MissionResult& r, StagedOutput& out) {
   writeFileAtomic(out.path("gt.tum"), formatTum(r.truth));
   writeFileAtomic(out.path("est.tum"), formatTum(r.estimate));

@@ -69,6 +69,29 @@ fs::path StagedOutput::path(const std::string& name) const {
   return p;
 }
 
+void StagedOutput::placeable(const fs::path& rel, std::vector<fs::path>* created) const {
+  std::error_code ec;
+  fs::path d = out_dir_;
+  for (const fs::path& part : rel.parent_path()) {
+    d /= part;
+    if (fs::is_directory(d, ec)) continue;
+    if (fs::exists(d, ec))
+      throw Error(d.string() + ": cannot move output into place: a file is in the way of a folder");
+    if (!created) return;  // the rest does not exist yet: nothing more is in the way
+    if (!fs::create_directory(d, ec))
+      throw Error(d.string() + ": cannot move output into place: " + (ec ? systemError(ec) : std::string("?")));
+    created->push_back(d);
+  }
+  if (fs::is_directory(out_dir_ / rel, ec))
+    throw Error((out_dir_ / rel).string() + ": cannot move output into place: a folder is in the way");
+}
+
+void StagedOutput::requirePlaceable(const std::vector<std::string>& names) const {
+  std::error_code ec;
+  if (!fs::exists(out_dir_, ec)) return;
+  for (const std::string& name : names) placeable(name, nullptr);
+}
+
 void StagedOutput::commit() {
   std::error_code ec;
   if (!fs::exists(out_dir_, ec)) {
@@ -89,21 +112,11 @@ void StagedOutput::commit() {
     for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ec);
   };
   for (const fs::path& rel : files) {
-    const fs::path dst = out_dir_ / rel;
-    fs::path d = out_dir_;
-    for (const fs::path& part : rel.parent_path()) {
-      d /= part;
-      if (fs::is_directory(d, ec)) continue;
-      if (fs::exists(d, ec) || !fs::create_directory(d, ec)) {
-        undoDirectories();
-        throw Error(d.string() + ": cannot move output into place: " +
-                    (ec ? systemError(ec) : std::string("a file is in the way of a folder")));
-      }
-      created.push_back(d);
-    }
-    if (fs::is_directory(dst, ec)) {
+    try {
+      placeable(rel, &created);
+    } catch (const Error&) {
       undoDirectories();
-      throw Error(dst.string() + ": cannot move output into place: a folder is in the way");
+      throw;
     }
   }
   const fs::path aside = staging_ / ".flsim-replaced";

@@ -84,6 +84,8 @@ legs:
     StagedOutput staged(out);
     writeEvalOutputs(r, staged);
     staged.commit();
+    // evalOutputNames() (what `flsim eval` checks it can place before running) are all written.
+    for (const std::string& name : evalOutputNames()) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   }
 
   static MissionSetup *a_, *b_;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../support/cli_test.h"
 
@@ -99,6 +100,20 @@ TEST_F(MissionCmd, UnwritableOutputFailsBeforeRunning) {
   EXPECT_EQ(run(base() + " --out '" + out.string() + "'"), 2);
   EXPECT_EQ(err_.rfind("flsim: error: ", 0), 0u) << err_;
   EXPECT_NE(err_.find("file"), std::string::npos) << err_;
+}
+
+// A folder where an output file goes, in an existing --out, fails before the run (not after it):
+// nothing is printed but the error, and the directory is as it was.
+TEST_F(MissionCmd, FolderInTheWayOfAnOutputFailsBeforeRunning) {
+  const fs::path out = dir_ / "existing";
+  fs::create_directories(out / "steps.csv");
+  EXPECT_EQ(run(base() + " --out '" + out.string() + "'"), 2);
+  EXPECT_EQ(err_, "flsim: error: " + (out / "steps.csv").string() +
+                      ": cannot move output into place: a folder is in the way\n");
+  EXPECT_EQ(out_, "");
+  std::vector<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(out)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"steps.csv"});
 }
 
 }  // namespace

@@ -97,6 +97,11 @@ TEST_F(MissionReport, WritesEveryFileAtomically) {
   }
   for (const char* f : {"gt.tum", "est.tum", "dr.tum", "steps.csv", "metrics.json", "map.png", "errors.png"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // missionOutputNames() (what `flsim mission` checks it can place before running) lists them all.
+  std::set<std::string> written, named;
+  for (const auto& e : fs::directory_iterator(dir)) written.insert(e.path().filename().string());
+  for (const std::string& n : missionOutputNames()) named.insert(n);
+  EXPECT_EQ(written, named);
   EXPECT_EQ(readPoseFile(dir / "gt.tum").size(), result_->truth.size());
   EXPECT_EQ(readPoseFile(dir / "dr.tum").size(), result_->dead_reckoning.size());
   const std::vector<StampedPose> est = readPoseFile(dir / "est.tum");

@@ -193,6 +193,33 @@ TEST_F(StagedOutputTest, CommitThatCannotPlaceAFileChangesNothing) {
   }
 }
 
+// requirePlaceable(): the same checks before any work, changing nothing.
+TEST_F(StagedOutputTest, RequirePlaceableChecksBeforeAnyWork) {
+  const fs::path out = base_ / "out";
+  fs::create_directories(out / "b.txt");
+  writeText(out / "sub", "a file");
+  const auto before = recursiveListing(out);
+  StagedOutput staged(out);
+  EXPECT_NO_THROW(staged.requirePlaceable({"a.txt", "new/deep/c.txt"}));
+  const auto messageOf = [&](const std::string& name) {
+    try {
+      staged.requirePlaceable({"a.txt", name});
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(messageOf("b.txt"), (out / "b.txt").string() + ": cannot move output into place: a folder is in the way");
+  EXPECT_EQ(messageOf("sub/c.txt"),
+            (out / "sub").string() + ": cannot move output into place: a file is in the way of a folder");
+  std::set<std::string> now = recursiveListing(out);
+  for (auto it = now.begin(); it != now.end();)  // (the staging directory aside)
+    it = it->rfind(".flsim-staging-", 0) == 0 ? now.erase(it) : std::next(it);
+  EXPECT_EQ(now, before);
+  StagedOutput fresh(base_ / "new");
+  EXPECT_NO_THROW(fresh.requirePlaceable({"b.txt"}));
+}
+
 TEST_F(StagedOutputTest, PathUnderRegularFileThrowsNamingPath) {
   writeText(base_ / "file.txt", "not a directory");
   const auto before = listing(base_);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -38,5 +39,7 @@ cv::Mat frameOverlay(const MissionSetup& setup, const FrameView& view);
 /// Writes gt.tum, est.tum, dr.tum, steps.csv, metrics.json, map.png and errors.png into `out`
 /// (staged; the caller commits).
 void writeMissionOutputs(const MissionSetup& setup, const MissionResult& result, StagedOutput& out);
+/// The files writeMissionOutputs writes (frames/ aside).
+std::vector<std::string> missionOutputNames();
 
 }  // namespace flsim

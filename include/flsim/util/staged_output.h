@@ -24,9 +24,16 @@ class StagedOutput {
   /// the destination is as it was before.
   void commit();
   const std::filesystem::path& destination() const { return out_dir_; }
+  /// Throws the Error commit() would if the files `names` (relative) could not go into the
+  /// destination (a folder where one goes, a file where its folder goes): a command that knows
+  /// what it will write calls it before a long run, not only to find out at the end.
+  void requirePlaceable(const std::vector<std::string>& names) const;
 
  private:
   void rollback() noexcept;
+  /// Throws unless the staged file `rel` can go into the destination; makes its missing folders
+  /// there (listing them in `created`), or, with `created` null, only checks.
+  void placeable(const std::filesystem::path& rel, std::vector<std::filesystem::path>* created) const;
 
   std::filesystem::path out_dir_;
   std::filesystem::path staging_;
