@@ -188,7 +188,7 @@ void EvalConfig::validate(const std::string& where) const {
   require(runs >= 1 && runs <= 100000, where + ".runs: must be in [1, 100000], got " + std::to_string(runs));
   run.validate(where + ".run");
   definitions.validate(where + ".definitions");
-  if (sweep.enabled) sweep.validate(where + ".sweep", run);
+  sweep.validate(where + ".sweep", run);  // (a file's sweep values are checked even while it is off)
 }
 
 std::string evalMissionName(int number) {
@@ -291,7 +291,8 @@ EvalConfig parseEvalConfig(const YAML::Node& root, const std::string& where, con
   }
   if (m.has("run")) c.run = parseRunConfig(m.child("run"), m.where("run"));
   m.finish();
-  c.validate(where);
+  // Named as YamlMap names a file's keys' parts: "eval.yaml: eval.runs", not "eval.yaml:.runs".
+  c.validate(!where.empty() && where.back() == ':' ? where + " eval" : where);
   return c;
 }
 

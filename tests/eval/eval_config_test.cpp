@@ -87,7 +87,14 @@ run: {particles: 700, detector: {miss_probability: 0.2}}
               parseEvalConfig(YAML::Load("sweep: {partciles: [1]}"), "e.yaml:", "");
             }).find("sweep.partciles: unknown key"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("runs: 0"), "e.yaml:", ""); }).find("runs: must be in [1"),
+  EXPECT_NE(
+      errorOf([] { parseEvalConfig(YAML::Load("runs: 0"), "e.yaml:", ""); }).find("e.yaml: eval.runs: must be in [1"),
+      std::string::npos);
+  // A file's sweep values are checked while the sweep is off too (else `--sweep` found them,
+  // naming no file).
+  EXPECT_NE(errorOf([] {
+              parseEvalConfig(YAML::Load("sweep: {miss_probability: [2]}"), "e.yaml:", "");
+            }).find("e.yaml: eval.sweep.miss_probability"),
             std::string::npos);
   EXPECT_NE(errorOf([] { parseEvalConfig(YAML::Load("methods: [PF-XYZ]"), "e.yaml:", ""); }).find("PF-XYZ"),
             std::string::npos);
