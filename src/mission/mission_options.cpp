@@ -63,9 +63,12 @@ MissionOptions parseRunConfig(const YAML::Node& root, const std::string& where) 
   YamlMap m(root, where);
   if (m.has("mode")) o.mode = parseRunMode(m.string("mode"), m.where("mode"));
   if (m.has("observations")) o.observations = parseObservationSet(m.string("observations"), m.where("observations"));
-  const long particles = m.integer("particles", 0);
-  require(particles <= 10'000'000, m.where("particles") + ": at most 10000000");
-  o.particles = size_t(particles);
+  if (m.has("particles")) {  // (left out: the mode's default; 0 is not a particle count)
+    const long particles = m.integer("particles", 0);
+    require(particles >= 1 && particles <= 10'000'000,
+            m.where("particles") + ": must be in [1, 10000000], got " + std::to_string(particles));
+    o.particles = size_t(particles);
+  }
   if (m.has("seed")) o.seed = uint64_t(m.integer("seed", 1));
   if (m.has("init")) {
     YamlMap s(m.child("init"), m.where("init"));
@@ -90,7 +93,9 @@ MissionOptions parseRunConfig(const YAML::Node& root, const std::string& where) 
     YamlMap s(m.child("snapshots"), m.where("snapshots"));
     o.particle_snapshots = int(std::min<long>(s.integer("count", o.particle_snapshots), 1000));
     require(o.particle_snapshots <= 100, s.where("count") + ": at most 100");
-    o.snapshot_max_particles = size_t(std::max<long>(1, s.integer("max_particles", long(o.snapshot_max_particles))));
+    const long max_particles = s.integer("max_particles", long(o.snapshot_max_particles));
+    require(max_particles >= 1, s.where("max_particles") + ": must be >= 1, got " + std::to_string(max_particles));
+    o.snapshot_max_particles = size_t(max_particles);
     s.finish();
   }
   o.render_all_frames = m.boolean("render_all_frames", o.render_all_frames);

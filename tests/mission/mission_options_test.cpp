@@ -75,6 +75,14 @@ TEST(MissionOptions, ErrorsNameFileAndKey) {
   EXPECT_NE(errorOf("pf: {prec: {alpha: 1}}").find("pf.prec.alpha"), std::string::npos);
   EXPECT_NE(errorOf("detector: {miss_probability: -0.1}").find("detector.miss_probability"), std::string::npos);
   EXPECT_NE(errorOf("particles: -3").find("particles"), std::string::npos);
+  // 0 is no particle count (it ran with the mode's default), nor a cloud of 0 (it was made 1).
+  EXPECT_NE(errorOf("particles: 0").find("run.yaml: particles: must be in [1, 10000000], got 0"), std::string::npos)
+      << errorOf("particles: 0");
+  EXPECT_NE(errorOf("snapshots: {max_particles: 0}").find("snapshots.max_particles: must be >= 1, got 0"),
+            std::string::npos)
+      << errorOf("snapshots: {max_particles: 0}");
+  EXPECT_NE(errorOf("init: {radius_m: 1e300}").find("init.radius_m: must be in [0, 100000]"), std::string::npos)
+      << errorOf("init: {radius_m: 1e300}");
   EXPECT_THROW(parseRunMode("Tracking", "--mode"), Error);
   EXPECT_EQ(parseObservationSet("sad+prec", "--obs"), ObservationSet::kSadPrec);
   EXPECT_THROW(loadRunConfig("/nonexistent/run.yaml"), Error);
