@@ -220,9 +220,9 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
     ++out.planned;
     const std::string name = poses[k].at(0).get<std::string>();
     std::string bytes;
-    if (!readFileIfExists(io_root / kStateDir / "parts" / (name + ".json"), bytes)) continue;
-    ++out.finished;
     const fs::path part = io_root / kStateDir / "parts" / (name + ".json");
+    if (!readFileIfExists(part, bytes)) continue;
+    ++out.finished;
     try {
       json meta = json::parse(bytes);
       if (meta.contains("dropped")) {

@@ -5,6 +5,7 @@
 #include "flsim/nav/trajectory.h"
 #include "flsim/util/error.h"
 #include "flsim/util/hash.h"
+#include "flsim/util/yaml_reader.h"
 
 namespace flsim {
 namespace {
@@ -25,11 +26,6 @@ double gauss(uint64_t seed, Channel c, size_t k) {
   return static_cast<double>(normalFromHash(hashKeys(seed, static_cast<uint64_t>(c), static_cast<uint64_t>(k))));
 }
 
-std::string join(const std::string& where, const char* key) {
-  const bool file_level = !where.empty() && where.back() == ':';
-  return where + (file_level ? " " : ".") + key;
-}
-
 // A first-order Gauss-Markov process started from its stationary distribution.
 struct GaussMarkov {
   double phi{1.0}, drive{0.0}, value{0.0};
@@ -46,18 +42,18 @@ struct GaussMarkov {
 void InsConfig::validate(const std::string& where) const {
   // Finite and >= 0, and below what could still describe an INS/DVL (far above, the dead
   // reckoning is numbers, not a trajectory).
-  requireInRange(velocity_noise_mps, 0.0, 10.0, join(where, "velocity_noise_mps"));
-  requireInRange(velocity_bias_mps, 0.0, 10.0, join(where, "velocity_bias_mps"));
+  requireInRange(velocity_noise_mps, 0.0, 10.0, yamlWhere(where, "velocity_noise_mps"));
+  requireInRange(velocity_bias_mps, 0.0, 10.0, yamlWhere(where, "velocity_bias_mps"));
   require(velocity_bias_tau_s > 0.0,
-          join(where, "velocity_bias_tau_s") + ": must be > 0, got " + formatNumber(velocity_bias_tau_s));
-  requireInRange(velocity_bias_tau_s, 0.0, 1e7, join(where, "velocity_bias_tau_s"));
-  requireInRange(radToDeg(heading_noise_rad), 0.0, 90.0, join(where, "heading_noise_deg"));
-  requireInRange(radToDeg(heading_bias_rad), 0.0, 90.0, join(where, "heading_bias_deg"));
+          yamlWhere(where, "velocity_bias_tau_s") + ": must be > 0, got " + formatNumber(velocity_bias_tau_s));
+  requireInRange(velocity_bias_tau_s, 0.0, 1e7, yamlWhere(where, "velocity_bias_tau_s"));
+  requireInRange(radToDeg(heading_noise_rad), 0.0, 90.0, yamlWhere(where, "heading_noise_deg"));
+  requireInRange(radToDeg(heading_bias_rad), 0.0, 90.0, yamlWhere(where, "heading_bias_deg"));
   require(heading_bias_tau_s > 0.0,
-          join(where, "heading_bias_tau_s") + ": must be > 0, got " + formatNumber(heading_bias_tau_s));
-  requireInRange(heading_bias_tau_s, 0.0, 1e7, join(where, "heading_bias_tau_s"));
-  requireInRange(depth_noise_m, 0.0, 100.0, join(where, "depth_noise_m"));
-  requireInRange(altitude_noise_m, 0.0, 100.0, join(where, "altitude_noise_m"));
+          yamlWhere(where, "heading_bias_tau_s") + ": must be > 0, got " + formatNumber(heading_bias_tau_s));
+  requireInRange(heading_bias_tau_s, 0.0, 1e7, yamlWhere(where, "heading_bias_tau_s"));
+  requireInRange(depth_noise_m, 0.0, 100.0, yamlWhere(where, "depth_noise_m"));
+  requireInRange(altitude_noise_m, 0.0, 100.0, yamlWhere(where, "altitude_noise_m"));
 }
 
 std::vector<InsSample> simulateIns(const Trajectory& trajectory, const InsConfig& config, uint64_t seed,

@@ -20,12 +20,6 @@ std::string prefix(const std::string& source) {
   return source.empty() ? std::string("mission") : source + ":";
 }
 
-// "file.yaml: key" or "file.yaml: parent.key", matching YamlMap::where.
-std::string join(const std::string& context, const std::string& key) {
-  const bool file_level = !context.empty() && context.back() == ':';
-  return context + (file_level ? " " : ".") + key;
-}
-
 MotionLimits parseLimits(YamlMap m) {
   MotionLimits l;
   l.max_speed_mps = m.number("max_speed_mps", l.max_speed_mps);
@@ -102,39 +96,39 @@ MissionLeg parseLeg(const YAML::Node& node, const std::string& where) {
 constexpr double kMaxCoordinateM = 1e5;
 
 void MotionLimits::validate(const std::string& where) const {
-  requirePositive(max_speed_mps, join(where, "max_speed_mps"));
-  requireInRange(max_speed_mps, 0.0, 20.0, join(where, "max_speed_mps"));
-  requireInRange(radToDeg(max_turn_rate_rad_s), 0.1, 360.0, join(where, "max_turn_rate_deg_s"));
-  requirePositive(max_accel_mps2, join(where, "max_accel_mps2"));
-  requireInRange(max_accel_mps2, 0.0, 10.0, join(where, "max_accel_mps2"));
-  requireInRange(radToDeg(max_turn_accel_rad_s2), 0.1, 3600.0, join(where, "max_turn_accel_deg_s2"));
+  requirePositive(max_speed_mps, yamlWhere(where, "max_speed_mps"));
+  requireInRange(max_speed_mps, 0.0, 20.0, yamlWhere(where, "max_speed_mps"));
+  requireInRange(radToDeg(max_turn_rate_rad_s), 0.1, 360.0, yamlWhere(where, "max_turn_rate_deg_s"));
+  requirePositive(max_accel_mps2, yamlWhere(where, "max_accel_mps2"));
+  requireInRange(max_accel_mps2, 0.0, 10.0, yamlWhere(where, "max_accel_mps2"));
+  requireInRange(radToDeg(max_turn_accel_rad_s2), 0.1, 3600.0, yamlWhere(where, "max_turn_accel_deg_s2"));
 }
 
 void Mission::validate() const {
   const std::string w = prefix(source);
-  requireInRange(start.x, -kMaxCoordinateM, kMaxCoordinateM, join(w, "start.x"));
-  requireInRange(start.y, -kMaxCoordinateM, kMaxCoordinateM, join(w, "start.y"));
-  requireInRange(radToDeg(start.yaw), -360.0, 360.0, join(w, "start.yaw_deg"));
-  requirePositive(cruise_speed_mps, join(w, "cruise_speed_mps"));
-  requirePositive(ins_rate_hz, join(w, "ins_rate_hz"));
-  requirePositive(sonar_rate_hz, join(w, "sonar_rate_hz"));
-  requirePositive(altitude_m, join(w, "altitude_m"));
-  requireInRange(altitude_m, 0.0, 1000.0, join(w, "altitude_m"));
-  limits.validate(join(w, "limits"));
-  ins.validate(join(w, "ins"));
+  requireInRange(start.x, -kMaxCoordinateM, kMaxCoordinateM, yamlWhere(w, "start.x"));
+  requireInRange(start.y, -kMaxCoordinateM, kMaxCoordinateM, yamlWhere(w, "start.y"));
+  requireInRange(radToDeg(start.yaw), -360.0, 360.0, yamlWhere(w, "start.yaw_deg"));
+  requirePositive(cruise_speed_mps, yamlWhere(w, "cruise_speed_mps"));
+  requirePositive(ins_rate_hz, yamlWhere(w, "ins_rate_hz"));
+  requirePositive(sonar_rate_hz, yamlWhere(w, "sonar_rate_hz"));
+  requirePositive(altitude_m, yamlWhere(w, "altitude_m"));
+  requireInRange(altitude_m, 0.0, 1000.0, yamlWhere(w, "altitude_m"));
+  limits.validate(yamlWhere(w, "limits"));
+  ins.validate(yamlWhere(w, "ins"));
   require(cruise_speed_mps <= limits.max_speed_mps,
-          join(w, "cruise_speed_mps") + ": " + formatNumber(cruise_speed_mps) + " exceeds limits.max_speed_mps " +
+          yamlWhere(w, "cruise_speed_mps") + ": " + formatNumber(cruise_speed_mps) + " exceeds limits.max_speed_mps " +
               formatNumber(limits.max_speed_mps));
-  require(ins_rate_hz <= 1000.0, join(w, "ins_rate_hz") + ": must be <= 1000, got " + formatNumber(ins_rate_hz));
-  require(sonar_rate_hz <= ins_rate_hz, join(w, "sonar_rate_hz") + ": " + formatNumber(sonar_rate_hz) +
+  require(ins_rate_hz <= 1000.0, yamlWhere(w, "ins_rate_hz") + ": must be <= 1000, got " + formatNumber(ins_rate_hz));
+  require(sonar_rate_hz <= ins_rate_hz, yamlWhere(w, "sonar_rate_hz") + ": " + formatNumber(sonar_rate_hz) +
                                             " exceeds ins_rate_hz " + formatNumber(ins_rate_hz));
   const double ratio = ins_rate_hz / sonar_rate_hz;
   require(std::abs(ratio - std::round(ratio)) < 1e-9 * ratio,
-          join(w, "sonar_rate_hz") + ": ins_rate_hz / sonar_rate_hz must be a whole number, got " +
+          yamlWhere(w, "sonar_rate_hz") + ": ins_rate_hz / sonar_rate_hz must be a whole number, got " +
               formatNumber(ins_rate_hz) + " / " + formatNumber(sonar_rate_hz));
-  require(!legs.empty(), join(w, "legs") + ": a mission needs at least one leg");
+  require(!legs.empty(), yamlWhere(w, "legs") + ": a mission needs at least one leg");
   for (const MissionLeg& leg : legs) {
-    const std::string lw = leg.where.empty() ? join(w, "legs") : leg.where;
+    const std::string lw = leg.where.empty() ? yamlWhere(w, "legs") : leg.where;
     if (leg.type == LegType::kInspect) {
       require(!leg.asset.empty(), lw + ".inspect.asset: must not be empty");
       requirePositive(leg.standoff_m, lw + ".inspect.standoff_m");
@@ -155,7 +149,8 @@ int Mission::insSamplesPerSonarFrame() const {
 }
 
 void Mission::checkAgainst(const Scene& scene) const {
-  require(scene.seabedZ() + altitude_m < 0.0, join(prefix(source), "altitude_m") + ": " + formatNumber(altitude_m) +
+  require(scene.seabedZ() + altitude_m < 0.0, yamlWhere(prefix(source), "altitude_m") + ": " +
+                                                  formatNumber(altitude_m) +
                                                   " m puts the vehicle above the sea surface (the seabed is " +
                                                   formatNumber(-scene.seabedZ()) + " m deep)");
   for (const MissionLeg& leg : legs) {

@@ -8,15 +8,10 @@
 
 namespace flsim {
 
-namespace {
-
-// "file.yaml: sonar" + "key" -> "file.yaml: sonar.key"; "file.yaml:" + "key" -> "file.yaml: key".
-std::string childWhere(const std::string& context, const std::string& key) {
+std::string yamlWhere(const std::string& context, const std::string& key) {
   const bool file_level = !context.empty() && context.back() == ':';
   return context + (file_level ? " " : ".") + key;
 }
-
-}  // namespace
 
 YAML::Node loadYamlFile(const std::string& path) {
   std::error_code ec;
@@ -37,7 +32,7 @@ void requireUniqueKeys(const YAML::Node& map, const std::string& context) {
   std::set<std::string> seen;
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
-    if (!seen.insert(key).second) throw Error(childWhere(context, key) + ": key given twice");
+    if (!seen.insert(key).second) throw Error(yamlWhere(context, key) + ": key given twice");
   }
 }
 
@@ -54,7 +49,7 @@ bool YamlMap::has(const std::string& key) const {
 }
 
 std::string YamlMap::where(const std::string& key) const {
-  return childWhere(context_, key);
+  return yamlWhere(context_, key);
 }
 
 double yamlNumber(const YAML::Node& node, const std::string& where) {

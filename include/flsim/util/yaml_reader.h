@@ -15,6 +15,10 @@ namespace flsim {
 /// Error naming the path when it is a folder or cannot be read.
 YAML::Node loadYamlFile(const std::string& path);
 
+/// Where a key of the mapping `context` names is: "file.yaml: sonar" + "key" gives
+/// "file.yaml: sonar.key", and "file.yaml:" + "key" gives "file.yaml: key".
+std::string yamlWhere(const std::string& context, const std::string& key);
+
 /// Throws Error naming the key ("<context>.<key>: key given twice") if the mapping `map` has a
 /// key more than once (YAML forbids it; yaml-cpp keeps both, and a lookup finds the first).
 /// YamlMap checks its mapping; call it for mappings read without one.
