@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "flsim/nav/dead_reckoning.h"
@@ -67,18 +70,12 @@ void runTrajectory(const TrajectoryArgs& a) {
     map = renderPlot(trajectoryMapPlot(scene, gt, a.dr.empty() ? nullptr : &dr, title));
   }
 
-  // Write; on failure remove what this run created so no partial set is left.
-  std::vector<std::string> written;
-  try {
-    writeTrajectoryFile(a.out, truth);
-    written.push_back(a.out);
-    if (!a.dr.empty()) writePoseFile(a.dr, dr), written.push_back(a.dr);
-    if (!a.plot.empty()) writePng(a.plot, map, PngOptions{6, false}), written.push_back(a.plot);
-  } catch (...) {
-    std::error_code ec;
-    for (const std::string& w : written) fs::remove(w, ec);
-    throw;
-  }
+  // All or nothing: on a failure every destination is as it was (a file replaced is put back).
+  std::vector<std::pair<fs::path, std::string>> files;
+  files.emplace_back(a.out, trajectoryFileBytes(a.out, truth));
+  if (!a.dr.empty()) files.emplace_back(a.dr, poseFileBytes(a.dr, dr));
+  if (!a.plot.empty()) files.emplace_back(a.plot, encodePng(map, PngOptions{6, false}));
+  writeFilesAtomic(files);
 
   double max_speed = 0.0, max_rate = 0.0;
   for (const TrajectorySample& s : truth.samples) {

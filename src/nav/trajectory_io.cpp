@@ -110,15 +110,21 @@ std::string formatTrajectoryCsv(const Trajectory& trajectory) {
   return out;
 }
 
+std::string poseFileBytes(const std::filesystem::path& path, const std::vector<StampedPose>& poses) {
+  return trajectoryFormatFor(path) == TrajectoryFormat::kTum ? formatTum(poses) : formatPoseCsv(poses);
+}
+
+std::string trajectoryFileBytes(const std::filesystem::path& path, const Trajectory& trajectory) {
+  return trajectoryFormatFor(path) == TrajectoryFormat::kTum ? formatTum(toStampedPoses(trajectory))
+                                                             : formatTrajectoryCsv(trajectory);
+}
+
 void writePoseFile(const std::filesystem::path& path, const std::vector<StampedPose>& poses) {
-  const TrajectoryFormat f = trajectoryFormatFor(path);
-  writeFileAtomic(path, f == TrajectoryFormat::kTum ? formatTum(poses) : formatPoseCsv(poses));
+  writeFileAtomic(path, poseFileBytes(path, poses));
 }
 
 void writeTrajectoryFile(const std::filesystem::path& path, const Trajectory& trajectory) {
-  const TrajectoryFormat f = trajectoryFormatFor(path);
-  writeFileAtomic(
-      path, f == TrajectoryFormat::kTum ? formatTum(toStampedPoses(trajectory)) : formatTrajectoryCsv(trajectory));
+  writeFileAtomic(path, trajectoryFileBytes(path, trajectory));
 }
 
 std::vector<StampedPose> readPoseFile(const std::filesystem::path& path) {

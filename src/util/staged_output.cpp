@@ -177,4 +177,58 @@ void writeFileAtomic(const fs::path& path, const std::string& bytes) {
   }
 }
 
+void writeFilesAtomic(const std::vector<std::pair<fs::path, std::string>>& files) {
+  std::error_code ec;
+  for (const auto& [dst, bytes] : files)
+    if (fs::is_directory(fs::symlink_status(dst, ec))) throw Error(dst.string() + ": is a folder, not a file");
+  const std::string tag = ".flsim-" + std::to_string(::getpid());
+  struct Item {
+    fs::path dst, tmp, old;  // `old`: where the file it replaces went (empty if none)
+    bool placed = false;
+  };
+  std::vector<Item> items;
+  // Puts every destination back as it was and removes what this call made.
+  const auto undo = [&]() noexcept {
+    std::error_code e;
+    for (auto it = items.rbegin(); it != items.rend(); ++it) {
+      if (it->placed) fs::remove(it->dst, e);
+      if (!it->old.empty()) fs::rename(it->old, it->dst, e);
+      fs::remove(it->tmp, e);
+    }
+  };
+  for (const auto& [dst, bytes] : files) {
+    const fs::path dir = dst.parent_path();
+    Item item{dst, dir / ("." + dst.filename().string() + tag + ".new"), {}};
+    items.push_back(item);
+    std::ofstream f(item.tmp, std::ios::binary | std::ios::trunc);
+    if (f) {
+      f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      f.flush();
+    }
+    if (!f) {
+      const std::string why = std::strerror(errno);
+      f.close();
+      undo();
+      throw Error(dst.string() + ": cannot write: " + why);
+    }
+  }
+  for (Item& item : items) {
+    std::error_code move_ec;
+    if (fs::exists(fs::symlink_status(item.dst, ec))) {
+      const fs::path old = item.dst.parent_path() / ("." + item.dst.filename().string() + tag + ".old");
+      fs::rename(item.dst, old, move_ec);
+      if (!move_ec) item.old = old;
+    }
+    if (!move_ec) fs::rename(item.tmp, item.dst, move_ec);
+    if (move_ec) {
+      const std::string why = systemError(move_ec);
+      undo();
+      throw Error(item.dst.string() + ": cannot move output into place: " + why);
+    }
+    item.placed = true;
+  }
+  for (const Item& item : items)
+    if (!item.old.empty()) fs::remove(item.old, ec);
+}
+
 }  // namespace flsim

@@ -274,5 +274,47 @@ TEST_F(StagedOutputTest, WriteFileAtomicOntoAFolderSaysWhy) {
   EXPECT_EQ(listing(base_), (std::set<std::string>{"marker.txt", "taken"}));
 }
 
+// Several files in different folders: each gets its bytes, a file it replaces included, and
+// no temporaries or set-aside copies are left.
+TEST_F(StagedOutputTest, WriteFilesAtomicWritesEveryFile) {
+  fs::create_directories(base_ / "other");
+  writeText(base_ / "gt.tum", "old truth");
+  writeFilesAtomic({{base_ / "gt.tum", "new truth"}, {base_ / "other" / "map.png", "png bytes"}});
+  EXPECT_EQ(readFile(base_ / "gt.tum"), "new truth");
+  EXPECT_EQ(readFile(base_ / "other" / "map.png"), "png bytes");
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"gt.tum", "marker.txt", "other"}));
+  EXPECT_EQ(listing(base_ / "other"), (std::set<std::string>{"map.png"}));
+}
+
+// The last file cannot be written: the error names it, and the first, which exists, keeps its
+// old bytes (it was deleted after being overwritten before: the user lost the old file).
+TEST_F(StagedOutputTest, WriteFilesAtomicFailureLeavesEveryDestinationAsItWas) {
+  writeText(base_ / "gt.tum", "old truth");
+  writeText(base_ / "a_file", "x");
+  const fs::path bad = base_ / "a_file" / "dr.tum";  // under a regular file
+  try {
+    writeFilesAtomic({{base_ / "gt.tum", "new truth"}, {base_ / "new.csv", "new"}, {bad, "dr"}});
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find(bad.string() + ": cannot write: "), 0U) << e.what();
+  }
+  EXPECT_EQ(readFile(base_ / "gt.tum"), "old truth");
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"a_file", "gt.tum", "marker.txt"}));
+}
+
+// A folder where a file goes is refused before anything is written.
+TEST_F(StagedOutputTest, WriteFilesAtomicRefusesAFolderBeforeWriting) {
+  writeText(base_ / "gt.tum", "old truth");
+  fs::create_directories(base_ / "map.png" / "inner");
+  try {
+    writeFilesAtomic({{base_ / "gt.tum", "new truth"}, {base_ / "map.png", "png"}});
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), (base_ / "map.png").string() + ": is a folder, not a file");
+  }
+  EXPECT_EQ(readFile(base_ / "gt.tum"), "old truth");
+  EXPECT_EQ(listing(base_), (std::set<std::string>{"gt.tum", "map.png", "marker.txt"}));
+}
+
 }  // namespace
 }  // namespace flsim

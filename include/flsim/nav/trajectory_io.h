@@ -25,6 +25,9 @@ std::string formatPoseCsv(const std::vector<StampedPose>& poses);
 /// yaw_rate_rad_s,distance_m,leg,phase" (phase: turn, transit, inspect, hold).
 std::string formatTrajectoryCsv(const Trajectory& trajectory);
 
+/// What writePoseFile and writeTrajectoryFile write to `path` (its format from its extension).
+std::string poseFileBytes(const std::filesystem::path& path, const std::vector<StampedPose>& poses);
+std::string trajectoryFileBytes(const std::filesystem::path& path, const Trajectory& trajectory);
 /// Writes poses as TUM or CSV by extension, atomically; throws Error naming the path.
 void writePoseFile(const std::filesystem::path& path, const std::vector<StampedPose>& poses);
 /// Writes a ground truth: TUM (poses) or the full CSV, by extension, atomically.

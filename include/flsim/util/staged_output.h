@@ -4,6 +4,7 @@
 // directory (and any parent directories it had to create), so a failed run leaves nothing.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flsim {
@@ -44,5 +45,12 @@ class StagedOutput {
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
 /// reader never sees a torn file. Throws Error naming the path on failure.
 void writeFileAtomic(const std::filesystem::path& path, const std::string& bytes);
+
+/// Writes several files, wherever they are, all or nothing: each through a temporary beside it,
+/// then each moved into place, a file it replaces moved aside first. If any step fails, it
+/// throws Error naming the file, and every destination is as it was (a replaced file back, a
+/// new one gone, no temporaries left). A destination that is a folder is an error before
+/// anything is written.
+void writeFilesAtomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 }  // namespace flsim
