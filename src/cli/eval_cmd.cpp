@@ -86,9 +86,10 @@ void runEval(const EvalArgs& a) {
     setups.push_back(owned.back().get());
   }
   StagedOutput out(a.out);
-  out.requirePlaceable(shard.count > 1 ? std::vector<std::string>{"shard.json"} : evalOutputNames());
+  const EvalPlan plan = makeEvalPlan(config, setups);
+  out.requirePlaceable(shard.count > 1 ? shardOutputNames(plan) : evalOutputNames(plan));
 
-  const size_t jobs = makeEvalPlan(config, setups).jobs.size();
+  const size_t jobs = plan.jobs.size();
   std::printf("flsim eval: %zu runs (%zu modes x %zu methods x %zu missions x %zu%s)%s, %d threads\n",
               (jobs + size_t(shard.count) - 1 - size_t(shard.index)) / size_t(shard.count), config.modes.size(),
               config.methods.size(), config.missions.size(), config.runs,

@@ -46,6 +46,15 @@ double median(std::vector<double> v) {
 bool hasMode(const EvalPlan& p, RunMode m) {
   return std::find(p.modes.begin(), p.modes.end(), m) != p.modes.end();
 }
+// The figures' file names, as written and as report.md links them.
+std::string trackingFigureName(const EvalPlan& p, size_t mission) {
+  return evalMissionName(p.missions[mission]) + "_tracking.png";
+}
+
+std::string exampleFigureName(const EvalPlan& p, size_t mission, bool failed) {
+  return evalMissionName(p.missions[mission]) + (failed ? "_localization_failed.png" : "_localization.png");
+}
+
 bool hasMethod(const EvalPlan& p, EvalMethod m) {
   return std::find(p.methods.begin(), p.methods.end(), m) != p.methods.end();
 }
@@ -610,7 +619,7 @@ std::string reportMarkdown(const EvalResults& r) {
       for (const ExampleFigure& e : r.examples)
         if (e.mission == m)
           s += "![" + evalMissionName(p.missions[m]) + (e.failed ? " failed run" : " localization example") + "](" +
-               evalMissionName(p.missions[m]) + (e.failed ? "_localization_failed.png" : "_localization.png") + ")\n";
+               exampleFigureName(p, m, e.failed) + ")\n";
     s += "\n";
   }
 
@@ -629,7 +638,8 @@ std::string reportMarkdown(const EvalResults& r) {
              fmt("%.3f", c.yaw_error_mean_rad) + " / " + fmt("%.3f", c.yaw_error_max_rad) + " |\n";
       }
     s += "\n";
-    for (int m : p.missions) s += "![" + evalMissionName(m) + " tracking](" + evalMissionName(m) + "_tracking.png)\n";
+    for (size_t m = 0; m < p.missions.size(); ++m)
+      s += "![" + evalMissionName(p.missions[m]) + " tracking](" + trackingFigureName(p, m) + ")\n";
     s += "\n";
   }
 
@@ -697,8 +707,15 @@ std::string reportMarkdown(const EvalResults& r) {
   return s;
 }
 
-std::vector<std::string> evalOutputNames() {
-  return {"results.json", "runs.csv", "samples.csv", "report.md", "timing.json"};
+std::vector<std::string> evalOutputNames(const EvalPlan& plan) {
+  std::vector<std::string> names{"results.json", "runs.csv", "samples.csv", "report.md", "timing.json"};
+  for (size_t m = 0; m < plan.missions.size(); ++m) {
+    if (hasMode(plan, RunMode::kTracking)) names.push_back(trackingFigureName(plan, m));
+    if (hasMode(plan, RunMode::kLocalization))
+      for (const bool failed : {false, true}) names.push_back(exampleFigureName(plan, m, failed));
+  }
+  if (plan.sweep.enabled) names.push_back("sweep.png");
+  return names;
 }
 
 void writeEvalOutputs(const EvalResults& r, StagedOutput& out, const json& extra_timing) {
@@ -708,12 +725,10 @@ void writeEvalOutputs(const EvalResults& r, StagedOutput& out, const json& extra
   writeFileAtomic(out.path("report.md"), reportMarkdown(r));
   for (size_t m = 0; m < r.plan.missions.size(); ++m) {
     const cv::Mat t = trackingErrorImage(r, m);
-    if (!t.empty()) writeFileAtomic(out.path(evalMissionName(r.plan.missions[m]) + "_tracking.png"), encodePng(t));
+    if (!t.empty()) writeFileAtomic(out.path(trackingFigureName(r.plan, m)), encodePng(t));
   }
   for (const ExampleFigure& e : r.examples)
-    writeFileAtomic(out.path(evalMissionName(r.plan.missions[e.mission]) +
-                             (e.failed ? "_localization_failed.png" : "_localization.png")),
-                    e.png);
+    writeFileAtomic(out.path(exampleFigureName(r.plan, e.mission, e.failed)), e.png);
   const cv::Mat sweep = sweepImage(r);
   if (!sweep.empty()) writeFileAtomic(out.path("sweep.png"), encodePng(sweep));
   json timing = {{"shards", r.shards}, {"runs", r.outcomes.size()}, {"runs_time_s", r.runs_time_s}};

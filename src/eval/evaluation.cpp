@@ -174,8 +174,8 @@ std::vector<ParticleSnapshot> pickSnapshots(const std::vector<ParticleSnapshot>&
   return out;
 }
 
-std::string exampleFileName(const EvalPlan& plan, const ExampleFigure& e) {
-  return "examples/" + evalMissionName(plan.missions[e.mission]) + (e.failed ? "_failed.png" : "_example.png");
+std::string exampleFileName(const EvalPlan& plan, size_t mission, bool failed) {
+  return "examples/" + evalMissionName(plan.missions[mission]) + (failed ? "_failed.png" : "_example.png");
 }
 
 }  // namespace
@@ -442,7 +442,7 @@ void writeShard(const ShardResult& s, StagedOutput& out) {
   for (const RunOutcome& o : s.outcomes) outcomes.push_back(outcomeJson(o));
   json examples = json::array();
   for (const ExampleFigure& e : s.examples) {
-    const std::string file = exampleFileName(s.plan, e);
+    const std::string file = exampleFileName(s.plan, e.mission, e.failed);
     writeFileAtomic(out.path(file), e.png);
     examples.push_back(
         {{"mission", e.mission}, {"failed", e.failed}, {"rank", e.rank}, {"job", e.job}, {"file", file}});
@@ -453,6 +453,14 @@ void writeShard(const ShardResult& s, StagedOutput& out) {
       {"examples", examples},           {"render_time_s", s.render_time_s},
       {"runs_time_s", s.runs_time_s}};
   writeFileAtomic(out.path("shard.json"), j.dump(1) + "\n");
+}
+
+std::vector<std::string> shardOutputNames(const EvalPlan& plan) {
+  std::vector<std::string> names{"shard.json"};
+  if (std::find(plan.modes.begin(), plan.modes.end(), RunMode::kLocalization) != plan.modes.end())
+    for (size_t m = 0; m < plan.missions.size(); ++m)
+      for (const bool failed : {false, true}) names.push_back(exampleFileName(plan, m, failed));
+  return names;
 }
 
 ShardResult readShard(const fs::path& dir) {

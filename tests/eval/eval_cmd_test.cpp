@@ -125,4 +125,27 @@ TEST_F(EvalCmd, BadInputGivesOneErrorLineAndNoOutput) {
   std::ofstream(shard_json, std::ios::binary | std::ios::trunc) << good;
 }
 
+// A folder where a figure goes (not only a table) fails before the runs, not after them: only
+// the error is printed, and the directory is as it was.
+TEST_F(EvalCmd, FolderInTheWayOfAFigureFailsBeforeRunning) {
+  for (const char* figure : {"mission1_tracking.png", "mission1_localization_failed.png", "sweep.png"}) {
+    const fs::path out = dir_ / "existing";
+    fs::remove_all(out);
+    fs::create_directories(out / figure);
+    EXPECT_EQ(run(config() + " --sweep --out '" + out.string() + "'"), 2) << figure;
+    EXPECT_EQ(err_,
+              "flsim: error: " + (out / figure).string() + ": cannot move output into place: a folder is in the way\n");
+    EXPECT_EQ(out_, "") << figure;
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(out)) names.push_back(e.path().filename().string());
+    EXPECT_EQ(names, std::vector<std::string>{figure});
+  }
+  // A shard's example figures too.
+  const fs::path shard = dir_ / "shard";
+  fs::create_directories(shard / "examples" / "mission1_example.png");
+  EXPECT_EQ(run(config() + " --shard 0/2 --out '" + shard.string() + "'"), 2);
+  EXPECT_NE(err_.find("mission1_example.png: cannot move output into place"), std::string::npos) << err_;
+  EXPECT_EQ(out_, "");
+}
+
 }  // namespace

@@ -84,8 +84,18 @@ legs:
     StagedOutput staged(out);
     writeEvalOutputs(r, staged);
     staged.commit();
-    // evalOutputNames() (what `flsim eval` checks it can place before running) are all written.
-    for (const std::string& name : evalOutputNames()) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+    // `flsim eval` checks it can place evalOutputNames() before running: every file written is
+    // one of them, and the tables are always written.
+    expectNamed(out, evalOutputNames(r.plan));
+    for (const char* table : {"results.json", "runs.csv", "samples.csv", "report.md", "timing.json"})
+      EXPECT_TRUE(fs::is_regular_file(out / table)) << table;
+  }
+  static void expectNamed(const fs::path& out, const std::vector<std::string>& names) {
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      if (e.is_regular_file()) {
+        const std::string rel = fs::relative(e.path(), out).string();
+        EXPECT_NE(std::find(names.begin(), names.end(), rel), names.end()) << rel << " is not among the names checked";
+      }
   }
 
   static MissionSetup *a_, *b_;
@@ -177,8 +187,10 @@ TEST_F(Evaluation, OutputsAreByteIdenticalForAnyThreadCountAndSharding) {
   // Shards through their files, given in any order.
   for (int i = 0; i < 3; ++i) {
     StagedOutput s(dir_ / ("shard" + std::to_string(i)));
-    writeShard(runEvalShard(c, setups(), ShardSpec{i, 3}), s);
+    const ShardResult shard = runEvalShard(c, setups(), ShardSpec{i, 3});
+    writeShard(shard, s);
     s.commit();
+    expectNamed(dir_ / ("shard" + std::to_string(i)), shardOutputNames(shard.plan));
   }
   std::vector<ShardResult> shards;
   for (int i : {2, 0, 1}) shards.push_back(readShard(dir_ / ("shard" + std::to_string(i))));

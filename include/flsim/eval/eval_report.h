@@ -70,7 +70,8 @@ cv::Mat sweepImage(const EvalResults& r);
 /// Writes report.md, results.json, runs.csv, samples.csv, the PNGs and timing.json into `out`
 /// (staged: the caller commits). `extra_timing` is merged into timing.json.
 void writeEvalOutputs(const EvalResults& r, StagedOutput& out, const nlohmann::json& extra_timing = {});
-/// The files writeEvalOutputs writes whatever the plan (the figures it writes depend on it).
-std::vector<std::string> evalOutputNames();
+/// Every file writeEvalOutputs may write for `plan`: the tables, and the figures its modes,
+/// missions and sweep can give (a mission's localization example under either name).
+std::vector<std::string> evalOutputNames(const EvalPlan& plan);
 
 }  // namespace flsim

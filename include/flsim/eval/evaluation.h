@@ -116,6 +116,8 @@ ShardResult runEvalShard(const EvalConfig& config, const std::vector<const Missi
 
 /// A shard directory: shard.json (plan, shard, outcomes at full precision) and examples/*.png.
 void writeShard(const ShardResult& shard, StagedOutput& out);
+/// Every file writeShard may write for `plan` (a mission's examples under either name).
+std::vector<std::string> shardOutputNames(const EvalPlan& plan);
 ShardResult readShard(const std::filesystem::path& dir);
 
 /// Every outcome of the plan (by job index) and the chosen example figures.
