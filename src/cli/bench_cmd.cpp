@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -34,6 +35,13 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 template <typename T>
 uint64_t digest(const AlignedVector<T>& v, uint64_t h) {
   return fnv1a64(v.data(), v.size() * sizeof(T), h);
+}
+
+// CPU time of every thread of the process so far [s].
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -72,18 +80,22 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
     sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
     renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
   }
-  std::vector<double> cast_s, render_s;
+  std::vector<double> cast_s, render_s, cpu_ratio;
   std::vector<SonarRenderer::StageTimes> stages;
   for (int r = 0; r < ctx.rounds; ++r) {
+    const double c0 = processCpuSeconds();
     auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < ctx.frames; ++i) sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
     auto t1 = std::chrono::steady_clock::now();
+    const double c1 = processCpuSeconds();
     SonarRenderer::StageTimes round;
     for (int i = 0; i < ctx.frames; ++i)
       renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame, &round);
     auto t2 = std::chrono::steady_clock::now();
+    const double c2 = processCpuSeconds();
     cast_s.push_back(seconds(t0, t1) / ctx.frames);
     render_s.push_back(seconds(t1, t2) / ctx.frames);
+    cpu_ratio.push_back((c2 - c1) / (c1 - c0));
     stages.push_back(round);
   }
   // The ratio is taken within each round, where the two were timed back to back: the host's
@@ -102,6 +114,9 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   report["bare_raycast_fps"] = 1.0 / cast;
   report["render_fps"] = 1.0 / full;
   report["render_to_raycast_time_ratio"] = median(ratio);
+  // The same in CPU time (all threads): what the frame costs whatever else the host runs. Time
+  // the host gives to other guests or processes counts to the wall ratio, not to this one.
+  report["render_to_raycast_cpu_ratio"] = median(cpu_ratio);
   report["mrays_per_s"] = rays_per_frame / cast * 1e-6;
   report["raycast_hits_checksum"] = sink;
   // What the frames hold: a digest of every output array of one frame at each pose (seed 1,

@@ -340,6 +340,10 @@ TEST_F(Cli, BenchReportsEverySection) {
   EXPECT_GT(cast_fps, render_fps);
   // One round: the ratio is that round's frame time over its cast time.
   EXPECT_NEAR(ratio, cast_fps / render_fps, 1e-9 * ratio);
+  // In CPU time the frame costs more than the cast too (and not absurdly more: both use the cores).
+  const double cpu_ratio = b.at("render_to_raycast_cpu_ratio");
+  EXPECT_GT(cpu_ratio, 1.0);
+  EXPECT_LT(cpu_ratio, 4.0 * ratio);
   EXPECT_NEAR(b.at("mrays_per_s").get<double>(), cast_fps * 512 * 64 * 1e-6, 1e-9 * cast_fps);
   const double stages = b.at("render_form_us").get<double>() + b.at("render_leak_us").get<double>() +
                         b.at("render_gather_us").get<double>();
