@@ -49,8 +49,8 @@ void printSummary(const RunSummary& s, double seconds, long rendered) {
     std::printf("  mean IoU of pose and pixel OBBs: %.3f over %ld objects\n", iou["mean"].get<double>(),
                 iou["objects"].get<long>());
   for (const auto& [split, names] : s.manifest.at("classify_missing_classes").items())
-    std::printf("  warning: classify/%s has no images of %zu region classes (%s...)\n", split.c_str(), names.size(),
-                names[0].get<std::string>().c_str());
+    std::printf("  warning: classify/%s has no images of %zu region classes (%s...): their folders are empty\n",
+                split.c_str(), names.size(), names[0].get<std::string>().c_str());
   if (rendered > 0)
     std::printf("  %ld images rendered in %.1f s (%.1f images/s)\n", rendered, seconds, double(rendered) / seconds);
 }

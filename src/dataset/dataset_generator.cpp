@@ -297,6 +297,11 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
   std::string classes;
   for (size_t c = 0; c < region.size(); ++c) classes += std::to_string(c) + " " + region[c] + "\n";
   writeFileAtomic(io_root / "classify" / "classes.txt", classes);
+  // Every split holds a folder for every region class, empty or not: Ultralytics numbers a
+  // split's classes by the folders in it, so a class missing from val would shift the ids of the
+  // classes after it there, and validation would score against the wrong classes, silently.
+  for (const char* split : kSplitNames)
+    for (const std::string& name : region) makeDirs(io_root / "classify" / split / name);
   writeFileAtomic(io_root / "metadata.jsonl", metadata);
 
   // Previews: a fixed choice (by a hash of the pose) among the finished images, about one in six
@@ -527,8 +532,7 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
   if (stopping) pending.resize(size_t(opt.stop_after));
   if (opt.on_start) opt.on_start(long(pending.size()));
 
-  // Class folders of the classify tree are created on first use (Ultralytics' loader rejects
-  // empty class folders).
+  // Class folders of the classify tree are made as images go in (and every one at the end).
   std::mutex dir_mutex;
   std::set<std::string> made_dirs;
   auto ensureDir = [&](const fs::path& d) {

@@ -134,6 +134,14 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
     }
   EXPECT_EQ(long(seen.size()), images);
   for (const auto& [stem, n] : seen) EXPECT_EQ(n, 1) << stem;
+  // Every split has a folder for every region class (else Ultralytics' ids shift in the split).
+  for (const char* split : {"train", "val", "test"}) {
+    std::vector<std::string> folders;
+    for (const auto& cls : fs::directory_iterator(d / "classify" / split))
+      folders.push_back(cls.path().filename().string());
+    std::sort(folders.begin(), folders.end());
+    EXPECT_EQ(folders, region_names) << split;
+  }
   std::vector<std::string> sorted = region_names;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(sorted, region_names);
