@@ -48,6 +48,12 @@ void printSummary(const RunSummary& s, double seconds, long rendered) {
   if (!iou["mean"].is_null())
     std::printf("  mean IoU of pose and pixel OBBs: %.3f over %ld objects\n", iou["mean"].get<double>(),
                 iou["objects"].get<long>());
+  const auto& dropped = c["dropped_views"];
+  if (dropped.contains("no_visible_asset"))
+    std::printf("  dropped %ld views that see no asset\n", dropped["no_visible_asset"].get<long>());
+  if (dropped.contains("visible_asset_unlabelled"))
+    std::printf("  dropped %ld views where an asset has an echo but its box falls mostly outside the fan\n",
+                dropped["visible_asset_unlabelled"].get<long>());
   for (const auto& [split, names] : s.manifest.at("classify_missing_classes").items())
     std::printf("  warning: classify/%s has no images of %zu region classes (%s...): their folders are empty\n",
                 split.c_str(), names.size(), names[0].get<std::string>().c_str());

@@ -560,6 +560,8 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
       json meta;
       if (p.kind == PoseKind::kObject && !labels.any_visible && !config_.labels.keep_empty_views) {
         meta = {{"name", p.name}, {"split", split}, {"dropped", "no_visible_asset"}};
+      } else if (labels.unlabelledVisible()) {  // its echo would train as background
+        meta = {{"name", p.name}, {"split", split}, {"dropped", "visible_asset_unlabelled"}};
       } else {
         const SonarFrame& f = w->frame;
         const std::string png = encodeGrayPng(f.fan.data(), f.width, f.height, f.width, config_.output.png);

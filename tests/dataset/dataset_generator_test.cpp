@@ -171,6 +171,9 @@ TEST_F(DatasetRun, FilesPassTheChecksOfUltralyticsLoaders) {
         EXPECT_FALSE(a["obb_pose"].is_null());
         EXPECT_FALSE(a["obb_pixels"].is_null());
         EXPECT_GE(a["pixels"].get<long>(), cfg_.labels.min_visible_pixels);
+        // Every visible asset of an image kept has its label line (an image where one would have
+        // none, its box mostly outside the fan, is dropped: its echo would train as background).
+        EXPECT_EQ(a["status"], "written") << m["name"];
       }
   }
   EXPECT_GT(none, 3);

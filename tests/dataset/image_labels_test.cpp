@@ -198,6 +198,26 @@ TEST(FrameLabels, AssetAtAKnownRelativeYawGivesTheKnownObbAngle) {
   }
 }
 
+// An asset with an echo but its box mostly outside the fan (here: the frame's pixels labelled
+// as if the sonar had turned 80 degrees, so the pose box falls past the fan's edge) gets no
+// label line, and the image says so: the dataset drops it rather than train the echo as
+// background.
+TEST(FrameLabels, VisibleAssetWithoutALabelLineIsFlagged) {
+  const SonarConfig sonar = labelSonar();
+  const Scene scene = test::tinyScene(false, 0.0);
+  const Rendered r = renderFrom(scene, sonar, -10.0, 0.0, 0.0);
+  const FrameLabeler labeler(scene, sonar, spec5());
+  const ImageLabels seen = labeler.label(r.frame, r.X_MS);
+  ASSERT_EQ(seen.objects, 1);
+  EXPECT_FALSE(seen.unlabelledVisible());
+  const Isometry3 turned = r.X_MS * Eigen::AngleAxisd(degToRad(80.0), Vector3::UnitZ());
+  const ImageLabels off = labeler.label(r.frame, turned);
+  ASSERT_TRUE(off.assets[0].visible);
+  EXPECT_EQ(off.assets[0].status, LabelStatus::kClippedAway);
+  EXPECT_EQ(off.objects, 0);
+  EXPECT_TRUE(off.unlabelledVisible());
+}
+
 TEST(FrameLabels, OnePassPixelBoxesEqualObbFromPixels) {
   const SonarConfig sonar = labelSonar();
   const Scene scene = test::tinyScene(true, 30.0);

@@ -84,6 +84,13 @@ struct ImageLabels {
   int region_class{0};             // place-region class id (0 = none)
   int objects{0};                  // label lines written
   bool any_visible{false};         // some asset reached min_visible_pixels
+  /// Whether a visible asset got no label line (its box mostly outside the fan): the image would
+  /// teach a detector that the asset's echo is background.
+  bool unlabelledVisible() const {
+    for (const AssetLabel& l : assets)
+      if (l.visible && l.status != LabelStatus::kWritten) return true;
+    return false;
+  }
 };
 
 /// Labels frames of one scene and sonar. Construction precomputes the fan polygon and the
