@@ -110,6 +110,8 @@ void DatasetConfig::validate(const std::string& where) const {
   require(std::abs(sum - 1.0) < 1e-9,
           key(where, "splits") + ": train + val + test must be 1, got " + formatNumber(sum));
   require(splits.share[0] > 0.0, key(where, "splits.train") + ": must be > 0");
+  require(std::isfinite(splits.block_m) && splits.block_m >= 0.0 && splits.block_m <= 1e4,
+          key(where, "splits.block_m") + ": must be in [0, 1e4], got " + formatNumber(splits.block_m));
 
   require(labels.min_visible_pixels >= 1,
           key(where, "labels.min_visible_pixels") + ": must be >= 1, got " + std::to_string(labels.min_visible_pixels));
@@ -162,34 +164,36 @@ nlohmann::json DatasetConfig::toJson(const SonarConfig& sonar) const {
   nlohmann::json none_j = {{"ratio", none.ratio}};
   if (none.per_split)
     none_j = {{"train", (*none.per_split)[0]}, {"val", (*none.per_split)[1]}, {"test", (*none.per_split)[2]}};
-  return {{"scene", scene_path},
-          {"sonar", sonar_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(sonar_path)},
-          {"assets", assets},
-          {"seed", seed},
-          {"grid",
-           {{"spacing_m", grid.spacing_m},
-            {"min_distance_m", grid.min_distance_m},
-            {"max_distance_m", grid.maxDistance(sonar.max_range_m)},
-            {"altitudes_m", grid.altitudes_m},
-            {"view_offsets_deg", views},
-            {"vehicle_radius_m", grid.vehicle_radius_m}}},
-          {"jitter",
-           {{"position_m", jitter.position_m},
-            {"yaw_deg", radToDeg(jitter.yaw_rad)},
-            {"altitude_m", jitter.altitude_m},
-            {"tilt_deg", radToDeg(jitter.tilt_rad)}}},
-          {"none", none_j},
-          {"splits", {{"train", splits.share[0]}, {"val", splits.share[1]}, {"test", splits.share[2]}}},
-          {"labels",
-           {{"obb_source", obbSourceName(labels.obb_source)},
-            {"min_visible_pixels", labels.min_visible_pixels},
-            {"min_visible_fraction", labels.min_visible_fraction},
-            {"keep_empty_views", labels.keep_empty_views}}},
-          {"output",
-           {{"previews", output.previews},
-            {"dota", output.dota},
-            {"png_level", output.png.compression_level},
-            {"png_rle", output.png.fast_strategy}}}};
+  return {
+      {"scene", scene_path},
+      {"sonar", sonar_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(sonar_path)},
+      {"assets", assets},
+      {"seed", seed},
+      {"grid",
+       {{"spacing_m", grid.spacing_m},
+        {"min_distance_m", grid.min_distance_m},
+        {"max_distance_m", grid.maxDistance(sonar.max_range_m)},
+        {"altitudes_m", grid.altitudes_m},
+        {"view_offsets_deg", views},
+        {"vehicle_radius_m", grid.vehicle_radius_m}}},
+      {"jitter",
+       {{"position_m", jitter.position_m},
+        {"yaw_deg", radToDeg(jitter.yaw_rad)},
+        {"altitude_m", jitter.altitude_m},
+        {"tilt_deg", radToDeg(jitter.tilt_rad)}}},
+      {"none", none_j},
+      {"splits",
+       {{"train", splits.share[0]}, {"val", splits.share[1]}, {"test", splits.share[2]}, {"block_m", splits.block_m}}},
+      {"labels",
+       {{"obb_source", obbSourceName(labels.obb_source)},
+        {"min_visible_pixels", labels.min_visible_pixels},
+        {"min_visible_fraction", labels.min_visible_fraction},
+        {"keep_empty_views", labels.keep_empty_views}}},
+      {"output",
+       {{"previews", output.previews},
+        {"dota", output.dota},
+        {"png_level", output.png.compression_level},
+        {"png_rle", output.png.fast_strategy}}}};
 }
 
 DatasetConfig parseDatasetConfig(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
@@ -254,6 +258,7 @@ DatasetConfig parseDatasetConfig(const YAML::Node& node, const std::string& wher
     YamlMap m(top.child("splits"), top.where("splits"));
     for (int s = 0; s < kNumSplits; ++s)
       c.splits.share[size_t(s)] = m.number(splitName(Split(s)), c.splits.share[size_t(s)]);
+    c.splits.block_m = m.number("block_m", c.splits.block_m);
     m.finish();
   }
   if (top.has("labels")) {

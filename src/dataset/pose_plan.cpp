@@ -179,18 +179,26 @@ PosePlan planPoses(const Scene& scene, const RayScene& rays, const SonarConfig& 
     const double ca = std::cos(asset.spec.pose.yaw), sa = std::sin(asset.spec.pose.yaw);
     const uint64_t asset_key = fnv1a64(asset.spec.name);
     int grid_index = 0;
-    for (int gi = -n; gi <= n; ++gi)
+    // The grid is offset by half a spacing along the asset's x axis, so no point lies on the
+    // asset frame's diagonals, which are the place regions' boundaries: on the plain grid 8 %
+    // of the points sat on them, and rounding (or the jitter) picked their region class.
+    for (int gi = -n - 1; gi <= n; ++gi)
       for (int gj = -n; gj <= n; ++gj) {
-        const double ox = gi * g.spacing_m, oy = gj * g.spacing_m;
+        const double ox = (gi + 0.5) * g.spacing_m, oy = gj * g.spacing_m;
         const double dist = std::hypot(ox, oy);
         if (dist < g.min_distance_m - 1e-9 || dist > max_d + 1e-9) continue;
         const int index = grid_index++;
         ++plan.grid_points;
         // All altitudes and views of a grid point share its split: they are near-duplicates
-        // and must not straddle train and val.
-        const Split split = splitOfHash(
-            hashKeys(cfg.seed, kSplitKey, asset_key, hashKeys(uint64_t(int64_t(gi)), uint64_t(int64_t(gj)))),
-            cfg.splits);
+        // and must not straddle train and val. With split blocks, so do the grid points of a
+        // block (views from neighbouring points differ by a few degrees of bearing).
+        int64_t si = gi, sj = gj;
+        if (cfg.splits.block_m > 0.0) {
+          si = int64_t(std::floor(ox / cfg.splits.block_m));
+          sj = int64_t(std::floor(oy / cfg.splits.block_m));
+        }
+        const Split split =
+            splitOfHash(hashKeys(cfg.seed, kSplitKey, asset_key, hashKeys(uint64_t(si), uint64_t(sj))), cfg.splits);
         for (size_t ai = 0; ai < g.altitudes_m.size(); ++ai)
           for (size_t vi = 0; vi < g.view_offsets_rad.size(); ++vi) {
             DatasetPose p;

@@ -33,7 +33,7 @@ grid: {spacing_m: 1.5, min_distance_m: 3, max_distance_m: 12, altitudes_m: [2, 3
        vehicle_radius_m: 0.8}
 jitter: {position_m: 0.3, yaw_deg: 4, altitude_m: 0.1, tilt_deg: 1}
 none: {train: 10, val: 2, test: 3}
-splits: {train: 0.7, val: 0.2, test: 0.1}
+splits: {train: 0.7, val: 0.2, test: 0.1, block_m: 6}
 labels: {obb_source: pixels, min_visible_pixels: 12, min_visible_fraction: 0.5, keep_empty_views: true}
 output: {previews: 4, dota: true, png_level: 3, png_rle: false}
 )");
@@ -54,6 +54,7 @@ output: {previews: 4, dota: true, png_level: 3, png_rle: false}
   ASSERT_TRUE(c.none.per_split.has_value());
   EXPECT_EQ((*c.none.per_split)[2], 3);
   EXPECT_DOUBLE_EQ(c.splits.share[1], 0.2);
+  EXPECT_DOUBLE_EQ(c.splits.block_m, 6.0);
   EXPECT_EQ(c.labels.obb_source, ObbSource::kPixels);
   EXPECT_EQ(c.labels.min_visible_pixels, 12);
   EXPECT_TRUE(c.labels.keep_empty_views);
@@ -100,6 +101,7 @@ TEST(DatasetConfig, RejectsImpossibleValuesNamingTheKey) {
       {"none: {val: 2.5}", "none.val"},
       {"splits: {train: 0.8, val: 0.3, test: 0.1}", "splits"},
       {"splits: {train: 0, val: 0.5, test: 0.5}", "splits.train"},
+      {"splits: {block_m: -2}", "splits.block_m"},
       {"labels: {obb_source: corners}", "labels.obb_source"},
       {"labels: {min_visible_pixels: 0}", "labels.min_visible_pixels"},
       {"labels: {min_visible_fraction: 0}", "labels.min_visible_fraction"},

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "dataset_test_util.h"
 #include "flsim/sonar/projection.h"
@@ -47,11 +49,11 @@ TEST(PosePlan, GridCoversTheAnnulusAtEveryAltitudeAndView) {
   cfg.none.ratio = 0.0;
   const PosePlan plan = planPoses(scene, rays, sonar, cfg);
 
-  // Expected grid points: integer offsets (i, j) with 5 <= 4 |(i, j)| <= 13, per asset.
+  // Expected grid points: offsets (i + 1/2, j) with 5 <= 4 |(i + 1/2, j)| <= 13, per asset.
   long expected_points = 0;
-  for (int i = -3; i <= 3; ++i)
+  for (int i = -4; i <= 3; ++i)
     for (int j = -3; j <= 3; ++j) {
-      const double d = 4.0 * std::hypot(i, j);
+      const double d = 4.0 * std::hypot(i + 0.5, j);
       expected_points += d >= 5.0 && d <= 13.0;
     }
   EXPECT_EQ(plan.grid_points, 2 * expected_points);
@@ -64,13 +66,24 @@ TEST(PosePlan, GridCoversTheAnnulusAtEveryAltitudeAndView) {
     const double d = std::hypot(dx, dy);
     EXPECT_GE(d, 5.0 - 1e-9) << p.name;
     EXPECT_LE(d, 13.0 + 1e-9) << p.name;
-    EXPECT_NEAR(d, 4.0 * std::hypot(p.grid_i, p.grid_j), 1e-9) << p.name;
+    EXPECT_NEAR(d, 4.0 * std::hypot(p.grid_i + 0.5, p.grid_j), 1e-9) << p.name;
     EXPECT_NEAR(p.vehicle.z, -kDepth + cfg.grid.altitudes_m[size_t(p.altitude_index)], 1e-4);
     // View 0 faces the asset origin; view 1 is turned by +15 deg.
     const double facing = std::atan2(dy, dx) + cfg.grid.view_offsets_rad[size_t(p.view_index)];
     EXPECT_NEAR(wrapAngle(p.vehicle.yaw - facing), 0.0, 1e-9) << p.name;
     EXPECT_EQ(p.vehicle.pitch, 0.0);
   }
+  // No sonar lies on a place-region boundary (the asset frame's diagonals), where rounding would
+  // pick its class: on the plain grid (offsets (i, j)) the points with |i| = |j| did, a third of
+  // this grid's. Here the nearest is 6 degrees off.
+  double margin = kPi;
+  for (const DatasetPose& p : plan.poses) {
+    const Isometry3 X_MS = p.vehicle.toIsometry() * sonar.mountPose();
+    const Vector3 p_A = scene.assets[size_t(p.asset)].pose().inverse() * X_MS.translation();
+    const double theta = std::atan2(p_A.y(), p_A.x());
+    margin = std::min(margin, std::abs(std::remainder(theta - kPi / 4, kPi / 2)));
+  }
+  EXPECT_GT(margin, degToRad(3.0));
   // Names are unique and stable.
   std::map<std::string, int> names;
   for (const auto& p : plan.poses) ++names[p.name];
@@ -116,6 +129,46 @@ TEST(PosePlan, SplitsComeFromTheGridPointNotTheRunOrder) {
   EXPECT_EQ(a.object_poses[0] + a.object_poses[1] + a.object_poses[2], long(a.poses.size()));
 }
 
+// With split blocks, every grid point of a block (a square of block_m in the asset frame) has
+// the block's split, so neighbouring views do not straddle train and val; the blocks still
+// spread over the splits.
+TEST(PosePlan, SplitBlocksKeepNeighbouringPointsTogether) {
+  const Scene scene = test::tinyScene();
+  const RayScene rays(scene);
+  const SonarConfig sonar = test::tinySonar();
+  DatasetConfig cfg = test::tinyConfig();
+  cfg.grid.spacing_m = 1.0;
+  cfg.none.ratio = 0.0;
+  cfg.splits.block_m = 4.0;
+  const PosePlan plan = planPoses(scene, rays, sonar, cfg);
+  std::map<std::tuple<int, long, long>, Split> block_split;
+  std::array<long, 3> points{};
+  long neighbours = 0, straddling = 0;
+  std::map<std::tuple<int, int, int>, Split> at;  // (asset, i, j) -> split
+  for (const DatasetPose& p : plan.poses) {
+    const auto key = std::make_tuple(p.asset, long(std::floor((p.grid_i + 0.5) * 1.0 / 4.0)),
+                                     long(std::floor(p.grid_j * 1.0 / 4.0)));
+    if (block_split.count(key))
+      EXPECT_EQ(block_split[key], p.split) << p.name;
+    else
+      block_split[key] = p.split;
+    if (!at.count({p.asset, p.grid_i, p.grid_j})) ++points[size_t(p.split)];
+    at[{p.asset, p.grid_i, p.grid_j}] = p.split;
+  }
+  // Grid neighbours 1 m apart in different splits: only across block edges, a quarter of the
+  // pairs at most (a block is 4 x 4 points); split per grid point, a third of them would.
+  for (const auto& [k, split] : at) {
+    const auto right = at.find({std::get<0>(k), std::get<1>(k) + 1, std::get<2>(k)});
+    if (right == at.end()) continue;
+    ++neighbours;
+    straddling += right->second != split;
+  }
+  EXPECT_GT(neighbours, 200);
+  EXPECT_LT(straddling, neighbours / 4);
+  EXPECT_GT(block_split.size(), 30u);
+  for (long n : points) EXPECT_GT(n, 0);
+}
+
 TEST(PosePlan, DiscardsPosesThatCollideWithRealGeometry) {
   const Scene scene = test::tinyScene(false, 0.0);
   const RayScene rays(scene);
@@ -143,9 +196,9 @@ TEST(PosePlan, DiscardsPosesThatCollideWithRealGeometry) {
   // No kept pose is within the radius of the box (analytic distance to the axis-aligned box)
   // or the seabed; and every discarded grid point at 2 m was.
   long near_box = 0;
-  for (int i = -8; i <= 8; ++i)
+  for (int i = -9; i <= 8; ++i)
     for (int j = -8; j <= 8; ++j) {
-      const double x = 0.5 * i, y = 0.5 * j;
+      const double x = 0.5 * (i + 0.5), y = 0.5 * j;
       if (std::hypot(x, y) > 4.0 + 1e-9) continue;
       const Vector3 out(std::max(std::abs(x) - 2.0, 0.0), std::max(std::abs(y) - 0.75, 0.0), 0.5);
       near_box += out.norm() < 0.6;
@@ -182,7 +235,7 @@ TEST(PosePlan, JitterStaysInItsBoundsAndBelowSeabedIsDiscarded) {
     max_tilt = std::max(max_tilt, std::abs(p.vehicle.pitch));
     const AssetModel& a = scene.assets[size_t(p.asset)];
     const double d = std::hypot(a.spec.pose.x - p.vehicle.x, a.spec.pose.y - p.vehicle.y);
-    EXPECT_NEAR(d, 4.0 * std::hypot(p.grid_i, p.grid_j), 0.5 * std::sqrt(2.0) + 1e-9);
+    EXPECT_NEAR(d, 4.0 * std::hypot(p.grid_i + 0.5, p.grid_j), 0.5 * std::sqrt(2.0) + 1e-9);
   }
   EXPECT_GT(max_tilt, degToRad(2.0));
   // Same config and seed: same plan; another seed: other jitter.

@@ -65,6 +65,9 @@ struct NoneSpec {
 /// Split shares; they must sum to 1.
 struct SplitSpec {
   std::array<double, kNumSplits> share{0.8, 0.1, 0.1};  // [-] train, val, test
+  // [m] > 0: grid points split by squares of this side in the asset frame, so neighbouring
+  // points (near-duplicate views) share a split too; 0: each grid point on its own.
+  double block_m{0.0};
 };
 
 struct LabelSpec {

@@ -53,7 +53,7 @@ struct DatasetPose {
   PoseKind kind{PoseKind::kObject};
   int asset{-1};             // scene index of the asset the grid is laid around (-1: none pose)
   int grid_index{-1};        // index among the asset's kept grid points (none: candidate index)
-  int grid_i{0}, grid_j{0};  // grid offsets in spacings along the asset's x and y axes
+  int grid_i{0}, grid_j{0};  // grid indices: the offset is (grid_i + 1/2, grid_j) spacings along the asset's x, y
   int altitude_index{0};
   int view_index{0};
   double altitude_m{0.0};  // [m] nominal altitude above the local seabed
