@@ -297,11 +297,6 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
   std::string classes;
   for (size_t c = 0; c < region.size(); ++c) classes += std::to_string(c) + " " + region[c] + "\n";
   writeFileAtomic(io_root / "classify" / "classes.txt", classes);
-  // Every split holds a folder for every region class, empty or not: Ultralytics numbers a
-  // split's classes by the folders in it, so a class missing from val would shift the ids of the
-  // classes after it there, and validation would score against the wrong classes, silently.
-  for (const char* split : kSplitNames)
-    for (const std::string& name : region) makeDirs(io_root / "classify" / split / name);
   writeFileAtomic(io_root / "metadata.jsonl", metadata);
 
   // Previews: a fixed choice (by a hash of the pose) among the finished images, about one in six
@@ -354,11 +349,14 @@ Assembly assemble(const json& plan, const fs::path& io_root, const fs::path& fin
   return out;
 }
 
-void createLayout(const fs::path& root, bool dota) {
+// Every classify split holds a folder for every region class, empty or not: Ultralytics numbers
+// a split's classes by the folders in it, so a class missing from val would shift the ids of the
+// classes after it there, and validation would score against the wrong classes, silently.
+void createLayout(const fs::path& root, bool dota, const std::vector<std::string>& region_classes) {
   for (const char* s : kSplitNames) {
     makeDirs(root / "detect" / "images" / s);
     makeDirs(root / "detect" / "labels" / s);
-    makeDirs(root / "classify" / s);
+    for (const std::string& name : region_classes) makeDirs(root / "classify" / s / name);
     if (dota) makeDirs(root / "dota" / s / "labelTxt");
   }
   makeDirs(root / kStateDir / "parts");
@@ -516,7 +514,7 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
     for (auto it = fs::recursive_directory_iterator(out, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec))
       if (it->is_regular_file() && isStaleTemporary(it->path())) fs::remove(it->path(), ec);
-  createLayout(out, config_.output.dota);
+  createLayout(out, config_.output.dota, labeler_.regionClasses());
 
   RunSummary summary;
   std::vector<size_t> pending;
@@ -531,14 +529,6 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
   const bool stopping = opt.stop_after >= 0 && size_t(opt.stop_after) < pending.size();
   if (stopping) pending.resize(size_t(opt.stop_after));
   if (opt.on_start) opt.on_start(long(pending.size()));
-
-  // Class folders of the classify tree are made as images go in (and every one at the end).
-  std::mutex dir_mutex;
-  std::set<std::string> made_dirs;
-  auto ensureDir = [&](const fs::path& d) {
-    std::lock_guard<std::mutex> g(dir_mutex);
-    if (made_dirs.insert(d.string()).second) makeDirs(d);
-  };
 
   const Isometry3 X_BS = sonar_.mountPose();
   const std::vector<std::string>& region_names = labeler_.regionClasses();
@@ -576,7 +566,6 @@ RunSummary DatasetGenerator::run(const fs::path& out_arg, const RunOptions& opt)
           dota_rel = "dota/" + split + "/labelTxt/" + p.name + ".txt";
           writeFileAtomic(out / dota_rel, labeler_.dotaText(labels));
         }
-        ensureDir(out / "classify" / split / region_name);
         linkOrCopy(out / image_rel, out / classify_rel, &png);
 
         json assets = json::array();
@@ -690,7 +679,7 @@ RunSummary mergeDatasetShards(const fs::path& out_arg, const std::vector<fs::pat
   const bool dota = plan.at("config").at("output").at("dota").get<bool>();
   StagedOutput staged(out);
   const fs::path root = staged.path(".flsim-dataset").parent_path();
-  createLayout(root, dota);
+  createLayout(root, dota, stringList(plan.at("classes").at("region")));
   writeFileAtomic(root / kStateDir / "plan.json", plan_bytes);
   writeFileAtomic(root / kStateDir / "run.json", runJson(ShardSpec{}));
   std::set<std::string> made;
