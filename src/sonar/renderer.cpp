@@ -101,6 +101,9 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   for (auto* v : {&dir_z_, &el_z_, &ray_weight_}) v->resize(size_t(rays_per_beam_));
   for (auto* v : {&az_x_, &az_y_}) v->resize(size_t(B) * S);
   beam_dtheta_.resize(size_t(B));
+  ray_column_edge_.resize(size_t(rays_per_beam_));
+  for (int r = 0; r < rays_per_beam_; ++r)
+    ray_column_edge_[size_t(r)] = uint8_t((r % E == 0 ? 1 : 0) | (r % E == E - 1 ? 2 : 0));
   const double ap = config_.vertical_aperture_rad;
   dphi_ = float(ap / E);
   for (int b = 0; b < B; ++b) {
@@ -542,9 +545,9 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const float t_hit = ht.t[size_t(j)];
     const int32_t geom = ht.geom[size_t(j)];
     float lo = ht.lo[size_t(j)], hi = ht.hi[size_t(j)];
-    const int k = r % E;
+    const int edges = ray_column_edge_[size_t(r)];
     for (int side = -1; side <= 1; side += 2) {
-      if (k + side < 0 || k + side >= E) continue;
+      if (edges & (side < 0 ? 1 : 2)) continue;  // the first or last ray of its elevation column
       const int32_t n_geom = ht.ray_geom[size_t(r + side)];
       if (n_geom == geom) continue;  // same surface: its footprint takes over where this one ends
       const float limit = n_geom < 0 ? t_hit + max_fp : 0.5f * (t_hit + ht.ray_t[size_t(r + side)]);
@@ -771,7 +774,11 @@ void SonarRenderer::leakAndCompress(int b0, int b1, uint64_t seed, uint64_t fram
       }
       uint8_t* __restrict out = &f.polar_u8[size_t(b) * n + size_t(i0)];
       if (linear) {  // the table's own values, lround(255 i / 4095), in arithmetic that vectorises
-        for (int k = 0; k < m; ++k) out[k] = uint8_t(float(255 * idx[k] + 2047) / 4095.0f);
+        // Times the reciprocal, not a division (the costliest step of the loop, and of this stage
+        // 1 % of a frame): 255 i + 2047 is 7 modulo 15 and 4095 a multiple of 15, so the exact
+        // quotient is never within 7 / 4095 of an integer, far beyond the product's rounding, and
+        // the floor is the same.
+        for (int k = 0; k < m; ++k) out[k] = uint8_t(float(255 * idx[k] + 2047) * (1.0f / 4095.0f));
       } else {
         for (int k = 0; k < m; ++k) out[k] = lut[idx[k]];
       }

@@ -85,6 +85,9 @@ class SonarRenderer {
   AlignedVector<float> dir_z_, el_z_;                 // [ray]
   AlignedVector<float> ray_weight_;                   // [ray] elevation pattern x solid angle share
   AlignedVector<float> az_x_, az_y_;                  // [beam][sub] unit azimuth tangent (z = 0)
+  // Per ray of a beam (in ray order): bit 0 set on the first ray of its elevation column, bit 1
+  // on the last, so the deposit knows which neighbours exist without a division per hit.
+  std::vector<uint8_t> ray_column_edge_;
   std::vector<float> beam_dtheta_;                    // [rad] azimuth extent of one sub-beam ray per beam
   float dphi_{0.0f};                                  // [rad] elevation extent of one ray
 
