@@ -61,7 +61,11 @@ void runEval(const EvalArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   // Everything that can fail on input is checked before any output exists.
   EvalConfig config = a.config.empty() ? EvalConfig{} : loadEvalConfig(a.config);
-  if (!a.missions_dir.empty()) config.missions_dir = a.missions_dir;
+  if (!a.missions_dir.empty()) {
+    std::error_code ec;
+    require(std::filesystem::is_directory(a.missions_dir, ec), "--missions-dir: no directory " + a.missions_dir);
+    config.missions_dir = a.missions_dir;
+  }
   if (!a.missions.empty()) config.missions = parseMissionList(a.missions, "--missions");
   if (!a.modes.empty()) config.modes = parseModeList(a.modes, "--modes");
   if (!a.methods.empty()) config.methods = parseMethodList(a.methods, "--methods");

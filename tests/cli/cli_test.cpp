@@ -288,6 +288,8 @@ TEST_F(Cli, BadFlagsGiveOneLineAndExitCode2) {
       {"mission --mission scenes/mission1.yaml --out " + quote(out.string()) + " --mode ''", {"--mode", "empty"}},
       {"dataset merge --out ''", {"--out", "empty", "flsim dataset merge --help"}},
       {"eval --missions 1, --out " + quote(out.string()), {"--missions", "empty item", "1,"}},
+      {"eval --missions-dir " + quote((dir_ / "no-such-dir").string()) + " --out " + quote(out.string()),
+       {"--missions-dir", "no directory", "no-such-dir"}},
       {render("scenes/plant.yaml", "1,2,3,4,", out), {"--pose", "1,2,3,4,"}},
       {good + " --bogus", {"--bogus"}},
       {"render --scene scenes/plant.yaml --pose -10,-4,-26,20", {"--out"}},
