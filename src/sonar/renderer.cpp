@@ -58,7 +58,9 @@ struct HitTable {
   AlignedVector<int32_t> ray_geom;   // [ray] geometry hit, -1 none
   AlignedVector<int32_t> ray, geom;  // [hit] its ray, and geometry
   AlignedVector<float> t, nx, ny, nz, dx, dy, dz, px, py, pz, sx, sy, nd, cos_i;
-  AlignedVector<float> weight, elx, ely, elz, azx, azy;  // the hit's ray's, from the ray table
+  // The hit's ray's: weight and cos(elevation) from the ray table, and its unit elevation and
+  // azimuth tangents in the map frame.
+  AlignedVector<float> weight, cos_el, ex, ey, ez, ax, ay, az;
   AlignedVector<int32_t> textured;                       // -1 textured surface (seabed), 0 not
   AlignedVector<float> reflectivity, specular, inv_two_s2, lobe;
   AlignedVector<uint16_t> instance;
@@ -67,7 +69,7 @@ struct HitTable {
   void resize(size_t rays) {
     for (auto* v : {&ray_t, &t,  &nx,     &ny,  &nz,    &dx,           &dy,       &dz,         &px,   &py,
                     &pz,    &sx, &sy,     &nd,  &cos_i, &reflectivity, &specular, &inv_two_s2, &lobe, &energy,
-                    &lo,    &hi, &weight, &elx, &ely,   &elz,          &azx,      &azy})
+                    &lo,    &hi, &weight, &cos_el, &ex, &ey, &ez, &ax, &ay, &az})
       v->resize(rays);
     for (auto* v : {&ray_geom, &ray, &geom, &textured}) v->resize(rays);
     instance.resize(rays);
@@ -96,16 +98,24 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
   absorption_db_per_m_ = water.absorptionDbPerM(config_.frequency_hz, depth_m);
 
   // Ray table. Sub-beam rays tile the beam's azimuth extent; elevation rays tile the aperture.
-  const size_t n = size_t(B) * rays_per_beam_;
-  for (auto* v : {&dir_x_, &dir_y_, &el_x_, &el_y_}) v->resize(n);
-  for (auto* v : {&dir_z_, &el_z_, &ray_weight_}) v->resize(size_t(rays_per_beam_));
-  for (auto* v : {&az_x_, &az_y_}) v->resize(size_t(B) * S);
+  for (auto* v : {&cos_el_, &sin_el_, &ray_weight_}) v->resize(size_t(rays_per_beam_));
+  for (auto* v : {&hx_, &hy_}) v->resize(size_t(B) * S);
   beam_dtheta_.resize(size_t(B));
   ray_column_edge_.resize(size_t(rays_per_beam_));
   for (int r = 0; r < rays_per_beam_; ++r)
     ray_column_edge_[size_t(r)] = uint8_t((r % E == 0 ? 1 : 0) | (r % E == E - 1 ? 2 : 0));
   const double ap = config_.vertical_aperture_rad;
   dphi_ = float(ap / E);
+  for (int s = 0; s < S; ++s)
+    for (int k = 0; k < E; ++k) {
+      const double phi = -ap / 2 + (k + 0.5) * ap / E;
+      const size_t r = size_t(s) * E + k;
+      cos_el_[r] = float(std::cos(phi));
+      sin_el_[r] = float(std::sin(phi));
+      const double one_way = config_.imaging.elevation_pattern ? aperturePattern(phi, ap) : 1.0;
+      // Normalised so the result does not depend on the number of rays: 64 rays of weight 1.
+      ray_weight_[r] = float(one_way * one_way * 64.0 / (E * S));
+    }
   for (int b = 0; b < B; ++b) {
     double width;
     if (B == 1)
@@ -119,21 +129,8 @@ SonarRenderer::SonarRenderer(const RayScene& scene, const SonarConfig& config, c
     beam_dtheta_[size_t(b)] = float(width / S);
     for (int s = 0; s < S; ++s) {
       const double theta = bearings_[size_t(b)] + ((s + 0.5) / S - 0.5) * width;
-      for (int k = 0; k < E; ++k) {
-        const double phi = -ap / 2 + (k + 0.5) * ap / E;
-        const size_t r = size_t(s) * E + k, i = size_t(b) * rays_per_beam_ + r;
-        dir_x_[i] = float(std::cos(phi) * std::cos(theta));
-        dir_y_[i] = float(std::cos(phi) * std::sin(theta));
-        dir_z_[r] = float(std::sin(phi));
-        el_x_[i] = float(-std::sin(phi) * std::cos(theta));
-        el_y_[i] = float(-std::sin(phi) * std::sin(theta));
-        el_z_[r] = float(std::cos(phi));
-        const double one_way = config_.imaging.elevation_pattern ? aperturePattern(phi, ap) : 1.0;
-        // Normalised so the result does not depend on the number of rays: 64 rays of weight 1.
-        ray_weight_[r] = float(one_way * one_way * 64.0 / (E * S));
-      }
-      az_x_[size_t(b) * S + size_t(s)] = float(-std::sin(theta));
-      az_y_[size_t(b) * S + size_t(s)] = float(std::cos(theta));
+      hx_[size_t(b) * S + size_t(s)] = float(std::cos(theta));
+      hy_[size_t(b) * S + size_t(s)] = float(std::sin(theta));
     }
   }
 
@@ -195,13 +192,18 @@ void SonarRenderer::setScalarHitTableForTesting(bool on) {
   scalar_hit_table.store(on);
 }
 
+// A packet's rays' unit elevation tangents (upward) and azimuth tangents (to port) in the map
+// frame, by lane.
+struct SonarRenderer::PacketTangents {
+  alignas(64) float ex[kPacket], ey[kPacket], ez[kPacket], ax[kPacket], ay[kPacket], az[kPacket];
+};
+
 template <typename PacketFn>
 void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Vector3f& o, PacketFn&& on_packet) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   const float tfar = float(config_.max_range_m);
-  const size_t base = size_t(beam) * rays_per_beam_;
   RTCRayHit16 rh;
   alignas(64) int valid[kPacket];
   // The packet's constant fields, set once. Embree writes only tfar and the hit, and only on a
@@ -218,33 +220,53 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     rh.ray.id[l] = unsigned(l);
     rh.ray.flags[l] = 0;
   }
-  const float* __restrict sxs = dir_x_.data() + base;
-  const float* __restrict sys = dir_y_.data() + base;
-  const float* __restrict szs = dir_z_.data();
+  const float* __restrict cos_el = cos_el_.data();
+  const float* __restrict sin_el = sin_el_.data();
+  const int E = config_.elevation_rays, S = config_.subbeam_rays;
+  // The sonar's axes in the map frame, and with S == 1 the beam's horizontal direction.
+  const Vec16 Xx = Vec16{} + R(0, 0), Xy = Vec16{} + R(1, 0), Xz = Vec16{} + R(2, 0);
+  const Vec16 Yx = Vec16{} + R(0, 1), Yy = Vec16{} + R(1, 1), Yz = Vec16{} + R(2, 1);
+  const Vec16 Zx = Vec16{} + R(0, 2), Zy = Vec16{} + R(1, 2), Zz = Vec16{} + R(2, 2);
+  PacketTangents tangents;
   for (int r0 = 0; r0 < rays_per_beam_; r0 += kPacket) {
     const int count = std::min(kPacket, rays_per_beam_ - r0);
-    // The packet's directions in the sonar frame (the last lanes of a partial packet repeat its
-    // first ray, masked off), rotated into the map frame on vectors.
-    Vec16 sx, sy, sz;
+    // The packet's elevations and bearings (the last lanes of a partial packet repeat its first
+    // ray, masked off), and its rays' directions and tangents in the map frame, on vectors.
+    Vec16 c, s, hx, hy;
     if (count == kPacket) {
-      sx = load<Vec16>(sxs + r0), sy = load<Vec16>(sys + r0), sz = load<Vec16>(szs + r0);
+      c = load<Vec16>(cos_el + r0), s = load<Vec16>(sin_el + r0);
       std::fill_n(valid, kPacket, -1);
     } else {
       for (int l = 0; l < kPacket; ++l) {
         const bool on = l < count;
         valid[l] = on ? -1 : 0;
         const int i = on ? r0 + l : r0;
-        sx[l] = sxs[i], sy[l] = sys[i], sz[l] = szs[i];
+        c[l] = cos_el[i], s[l] = sin_el[i];
       }
     }
-    store(rh.ray.dir_x, R(0, 0) * sx + R(0, 1) * sy + R(0, 2) * sz);
-    store(rh.ray.dir_y, R(1, 0) * sx + R(1, 1) * sy + R(1, 2) * sz);
-    store(rh.ray.dir_z, R(2, 0) * sx + R(2, 1) * sy + R(2, 2) * sz);
+    if (S == 1) {
+      hx = Vec16{} + hx_[size_t(beam)], hy = Vec16{} + hy_[size_t(beam)];
+    } else {  // each lane's sub-beam's
+      for (int l = 0; l < kPacket; ++l) {
+        const size_t sub = size_t(beam) * S + size_t(l < count ? r0 + l : r0) / size_t(E);
+        hx[l] = hx_[sub], hy[l] = hy_[sub];
+      }
+    }
+    const Vec16 ux = hx * Xx + hy * Yx, uy = hx * Xy + hy * Yy, uz = hx * Xz + hy * Yz;  // h
+    store(rh.ray.dir_x, c * ux + s * Zx);
+    store(rh.ray.dir_y, c * uy + s * Zy);
+    store(rh.ray.dir_z, c * uz + s * Zz);
+    store(tangents.ex, c * Zx - s * ux);
+    store(tangents.ey, c * Zy - s * uy);
+    store(tangents.ez, c * Zz - s * uz);
+    store(tangents.ax, hx * Yx - hy * Xx);
+    store(tangents.ay, hx * Yy - hy * Xy);
+    store(tangents.az, hx * Yz - hy * Xz);
     std::fill_n(rh.ray.tfar, kPacket, tfar);
     std::fill_n(rh.hit.geomID, kPacket, RTC_INVALID_GEOMETRY_ID);
     std::fill_n(rh.hit.instID[0], kPacket, RTC_INVALID_GEOMETRY_ID);
     rtcIntersect16(valid, scene_.handle(), &ctx, &rh);
-    on_packet(r0, count, rh);
+    on_packet(r0, count, rh, tangents);
   }
 }
 
@@ -255,7 +277,7 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
   tbb::parallel_for(tbb::blocked_range<int>(0, config_.num_beams, 4), [&](const tbb::blocked_range<int>& r) {
     for (int b = r.begin(); b != r.end(); ++b) {
       long h = 0;
-      castBeam(b, R, o, [&](int, int count, const RTCRayHit16& rh) {
+      castBeam(b, R, o, [&](int, int count, const RTCRayHit16& rh, const PacketTangents&) {
         for (int l = 0; l < count; ++l) h += rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
       });
       hits[size_t(b)] = h;
@@ -310,8 +332,6 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const float inv_cell = float(1.0 / im.speckle_cell_m);
   const float half_c = std::cos(0.5f * dphi_), half_s = std::sin(0.5f * dphi_);
   const SeabedTexture& texture = scene_.seabedTexture();
-  const size_t base = size_t(beam) * rays_per_beam_;
-  const int E = config_.elevation_rays, S = config_.subbeam_rays;
 
   // Pass 1: shade every hit of the beam in range, in ray order, in the per-thread hit table:
   // first the raw hits, then the seabed slopes of all of them (independent lookups into a
@@ -322,7 +342,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   ht.resize(size_t(rays_per_beam_) + kPacket);
   [[maybe_unused]] const bool scalar_hits = scalar_hit_table.load(std::memory_order_relaxed);
   int n_hits = 0;
-  castBeam(beam, R, o, [&](int r0, int count, const RTCRayHit16& rh) {
+  castBeam(beam, R, o, [&](int r0, int count, const RTCRayHit16& rh, const PacketTangents& tangent) {
     const int j0 = n_hits;
     int32_t* __restrict ray_geom = ht.ray_geom.data() + r0;
     float* __restrict ray_t = ht.ray_t.data() + r0;
@@ -361,25 +381,15 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       put(ht.px, _mm512_fmadd_ps(t, dxv, _mm512_set1_ps(o.x())));
       put(ht.py, _mm512_fmadd_ps(t, dyv, _mm512_set1_ps(o.y())));
       put(ht.pz, _mm512_fmadd_ps(t, dzv, _mm512_set1_ps(o.z())));
-      // The rays' table entries, by hit: the shading then loads them as vectors (by ray, each was
-      // a gather, as costly for a lane off as on, and a beam's 20-odd hits fill one and a half).
-      const auto ray_field = [&](AlignedVector<float>& v, const float* table) {
-        put(v, _mm512_maskz_loadu_ps(lanes, table + r0));
-      };
-      ray_field(ht.elx, el_x_.data() + base);
-      ray_field(ht.ely, el_y_.data() + base);
-      ray_field(ht.weight, ray_weight_.data());
-      ray_field(ht.elz, el_z_.data());
-      if (S == 1) {  // one azimuth tangent for the beam
-        put(ht.azx, _mm512_set1_ps(az_x_[size_t(beam)]));
-        put(ht.azy, _mm512_set1_ps(az_y_[size_t(beam)]));
-      } else {  // each lane's sub-beam's
-        alignas(64) int32_t subs[kPacket];
-        for (int l = 0; l < kPacket; ++l) subs[l] = beam * S + std::min(r0 + l, rays_per_beam_ - 1) / E;
-        const __m512i sub = _mm512_load_si512(subs);
-        put(ht.azx, _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, sub, az_x_.data(), 4));
-        put(ht.azy, _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, sub, az_y_.data(), 4));
-      }
+      // The rays' table entries and tangents, by hit: the shading then loads them as vectors.
+      put(ht.weight, _mm512_maskz_loadu_ps(lanes, ray_weight_.data() + r0));
+      put(ht.cos_el, _mm512_maskz_loadu_ps(lanes, cos_el_.data() + r0));
+      put(ht.ex, _mm512_load_ps(tangent.ex));
+      put(ht.ey, _mm512_load_ps(tangent.ey));
+      put(ht.ez, _mm512_load_ps(tangent.ez));
+      put(ht.ax, _mm512_load_ps(tangent.ax));
+      put(ht.ay, _mm512_load_ps(tangent.ay));
+      put(ht.az, _mm512_load_ps(tangent.az));
       n_hits += __builtin_popcount(unsigned(in));
     } else  // hit by hit: the definition the vector path must equal (and the path without AVX-512)
 #endif
@@ -397,10 +407,10 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
         const float dx = rh.ray.dir_x[l], dy = rh.ray.dir_y[l], dz = rh.ray.dir_z[l];
         ht.dx[j] = dx, ht.dy[j] = dy, ht.dz[j] = dz;
         ht.px[j] = std::fma(t, dx, o.x()), ht.py[j] = std::fma(t, dy, o.y()), ht.pz[j] = std::fma(t, dz, o.z());
-        const size_t r = size_t(r0 + l), i = base + r, sub = size_t(beam) * S + r / size_t(E);
-        ht.weight[j] = ray_weight_[r];
-        ht.elx[j] = el_x_[i], ht.ely[j] = el_y_[i], ht.elz[j] = el_z_[r];
-        ht.azx[j] = az_x_[sub], ht.azy[j] = az_y_[sub];
+        ht.weight[j] = ray_weight_[size_t(r0 + l)];
+        ht.cos_el[j] = cos_el_[size_t(r0 + l)];
+        ht.ex[j] = tangent.ex[l], ht.ey[j] = tangent.ey[l], ht.ez[j] = tangent.ez[l];
+        ht.ax[j] = tangent.ax[l], ht.ay[j] = tangent.ay[l], ht.az[j] = tangent.az[l];
       }
     // The surfaces' properties.
     for (int j = j0; j < n_hits; ++j) {
@@ -437,11 +447,13 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     const int32_t* __restrict textured = ht.textured.data();
     const float* __restrict weight = ht.weight.data();
     const float* __restrict loss = loss_.data();
-    const float* __restrict elx = ht.elx.data();
-    const float* __restrict ely = ht.ely.data();
-    const float* __restrict elz = ht.elz.data();
-    const float* __restrict azx = ht.azx.data();
-    const float* __restrict azy = ht.azy.data();
+    const float* __restrict cos_el = ht.cos_el.data();
+    const float* __restrict exs = ht.ex.data();
+    const float* __restrict eys = ht.ey.data();
+    const float* __restrict ezs = ht.ez.data();
+    const float* __restrict axs = ht.ax.data();
+    const float* __restrict ays = ht.ay.data();
+    const float* __restrict azs = ht.az.data();
     // Unit normal (perturbed by the relief on the seabed) and its incidence on the ray.
     FLSIM_INDEPENDENT_ITERATIONS
     for (int j = 0; j < n; ++j) {
@@ -488,9 +500,7 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
           // Edges of the ray's elevation extent on the local tangent plane: the rays at phi +-
           // dphi/2 meet the plane n.x = n.p at R (n.d) / (n.d'), d' = d cos(dphi/2) -+ e_phi
           // sin(dphi/2).
-          const float ne = nx * (R(0, 0) * elx[j] + R(0, 1) * ely[j] + R(0, 2) * elz[j]) +
-                           ny * (R(1, 0) * elx[j] + R(1, 1) * ely[j] + R(1, 2) * elz[j]) +
-                           nz * (R(2, 0) * elx[j] + R(2, 1) * ely[j] + R(2, 2) * elz[j]);
+          const float ne = nx * exs[j] + ny * eys[j] + nz * ezs[j];
           const float a = nd * half_c - ne * half_s, b = nd * half_c + ne * half_s;
           const float ra = a * nd > 1e-9f ? t * nd / a : t + max_fp;
           const float rb = b * nd > 1e-9f ? t * nd / b : t + max_fp;
@@ -499,9 +509,8 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
           lo = std::max(std::min(ra, rb), t - cap);
           hi = std::min(std::max(ra, rb), t + cap);
           // Azimuth extent (small: one sub-beam), linearised.
-          const float na = nx * (R(0, 0) * azx[j] + R(0, 1) * azy[j]) + ny * (R(1, 0) * azx[j] + R(1, 1) * azy[j]) +
-                           nz * (R(2, 0) * azx[j] + R(2, 1) * azy[j]);
-          const float daz = 0.5f * t * dtheta * elz[j] * std::abs(na) / cos_i;
+          const float na = nx * axs[j] + ny * ays[j] + nz * azs[j];
+          const float daz = 0.5f * t * dtheta * cos_el[j] * std::abs(na) / cos_i;
           lo -= daz;
           hi += daz;
         }

@@ -59,7 +59,8 @@ class SonarRenderer {
 
  private:
   /// Casts the beam's rays as 16-ray packets; after each, on_packet(first ray, rays in the
-  /// packet, the packet with its hits).
+  /// packet, the packet with its hits, the packet's rays' tangents in the map frame).
+  struct PacketTangents;
   template <typename PacketFn>
   void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, PacketFn&& on_packet) const;
   /// Forms the beam's echo, instance and range rows in `f`, and adds its echo to `sector_sum`
@@ -76,15 +77,17 @@ class SonarRenderer {
   int rays_per_beam_{0};
   double absorption_db_per_m_{0.0};
 
-  // Ray table; directions in S. A beam's rays are ray = sub * elevation_rays + k. What depends
-  // on both the beam and the ray is [beam][ray]; what depends on the ray's elevation alone is
-  // [ray], the same for every beam (so it stays in L1 instead of streaming through the cache
-  // with every frame); what depends on the beam and sub-beam alone is [beam][sub]. On cache
+  // Ray table; directions in S. A beam's rays are ray = sub * elevation_rays + k, at the bearing
+  // theta of sub-beam `sub` and the elevation phi of k: the direction is cos(phi) h + sin(phi) z
+  // and the elevation tangent -sin(phi) h + cos(phi) z, with h = (cos theta, sin theta, 0) the
+  // sub-beam's horizontal direction and z the sonar's up axis. So the table is separable: what
+  // depends on the elevation is [ray], the same for every beam (it stays in L1), and the
+  // horizontal directions are [beam][sub]. (Directions and tangents by [beam][ray] were 512 KB
+  // that every frame read back from beyond L2, its own arrays having pushed them out.) On cache
   // lines, like the per-bin tables: a packet's 16 rays are one line of each.
-  AlignedVector<float> dir_x_, dir_y_, el_x_, el_y_;  // [beam][ray]; el: unit elevation tangent
-  AlignedVector<float> dir_z_, el_z_;                 // [ray]
-  AlignedVector<float> ray_weight_;                   // [ray] elevation pattern x solid angle share
-  AlignedVector<float> az_x_, az_y_;                  // [beam][sub] unit azimuth tangent (z = 0)
+  AlignedVector<float> cos_el_, sin_el_;  // [ray] cos(phi), sin(phi)
+  AlignedVector<float> ray_weight_;       // [ray] elevation pattern x solid angle share
+  AlignedVector<float> hx_, hy_;          // [beam][sub] cos(theta), sin(theta)
   // Per ray of a beam (in ray order): bit 0 set on the first ray of its elevation column, bit 1
   // on the last, so the deposit knows which neighbours exist without a division per hit.
   std::vector<uint8_t> ray_column_edge_;
