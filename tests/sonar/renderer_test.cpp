@@ -99,42 +99,56 @@ TEST(Renderer, AssetAppearsWhereTheProjectionPutsIt) {
   EXPECT_LE(v.max_error_px, 1.5);
 }
 
+// Also with sub-beam rays whose packets start mid sub-beam (10 x 3), and with a rolled mount: the
+// rays' directions are formed per packet from the sub-beams' bearings, the rays' elevations and
+// the sonar's attitude.
 TEST(Renderer, BoxEchoLiesWhereItsCornersProject) {
   const Scene scene = testScene(true, 10.0, -3.6);  // ~20 deg to starboard
   const RayScene rays(scene);
-  const SonarConfig c = quietConfig();
-  const SonarRenderer r(rays, c, scene.description.water, kDepth);
-  SonarFrame f;
-  const Isometry3 X_MS = sonarPose(c);
-  r.render(X_MS, 1, 0, f);
-  // The pixel box spanned by the projections of the 1 x 1 x 2 m box's eight corners (the echo
-  // comes from all heights of the box, and each height has its own slant range), widened by
-  // the azimuth beam blur (1 deg at ~10.6 m = 2.3 px) and a range cell.
-  const ProjectionModel& m = r.projection();
-  const Isometry3 X_SM = X_MS.inverse();
-  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
-  for (int i = 0; i < 8; ++i) {
-    const Vector3 p_M(10.0 + ((i & 1) ? 0.5 : -0.5), -3.6 + ((i & 2) ? 0.5 : -0.5), -kDepth + ((i & 4) ? 2.0 : 0.0));
-    const Vector2 uv = projectPoint(m, X_SM * p_M);
-    u0 = std::min(u0, uv.x()), u1 = std::max(u1, uv.x()), v0 = std::min(v0, uv.y()), v1 = std::max(v1, uv.y());
+  struct Case {
+    int elevation, subbeam;
+    double roll_deg;
+  };
+  for (const Case& k : {Case{64, 1, 0.0}, Case{10, 3, 0.0}, Case{64, 1, 8.0}}) {
+    SCOPED_TRACE(std::to_string(k.elevation) + " x " + std::to_string(k.subbeam) + ", roll " +
+                 std::to_string(k.roll_deg));
+    SonarConfig c = quietConfig();
+    c.elevation_rays = k.elevation;
+    c.subbeam_rays = k.subbeam;
+    c.mount_roll_rad = degToRad(k.roll_deg);
+    const SonarRenderer r(rays, c, scene.description.water, kDepth);
+    SonarFrame f;
+    const Isometry3 X_MS = sonarPose(c);
+    r.render(X_MS, 1, 0, f);
+    // The pixel box spanned by the projections of the 1 x 1 x 2 m box's eight corners (the echo
+    // comes from all heights of the box, and each height has its own slant range), widened by
+    // the azimuth beam blur (1 deg at ~10.6 m = 2.3 px) and a range cell.
+    const ProjectionModel& m = r.projection();
+    const Isometry3 X_SM = X_MS.inverse();
+    double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+    for (int i = 0; i < 8; ++i) {
+      const Vector3 p_M(10.0 + ((i & 1) ? 0.5 : -0.5), -3.6 + ((i & 2) ? 0.5 : -0.5), -kDepth + ((i & 4) ? 2.0 : 0.0));
+      const Vector2 uv = projectPoint(m, X_SM * p_M);
+      u0 = std::min(u0, uv.x()), u1 = std::max(u1, uv.x()), v0 = std::min(v0, uv.y()), v1 = std::max(v1, uv.y());
+    }
+    EXPECT_GT(u0, c.image_width_px / 2.0) << "starboard is on the right";
+    const double margin = 3.5;
+    long n = 0, outside = 0;
+    double su = 0.0, sv = 0.0;
+    for (int v = 0; v < f.height; ++v)
+      for (int u = 0; u < f.width; ++u)
+        if (f.fan_instance[size_t(v) * f.width + u] == assetInstance(0)) {
+          const double cu = u + 0.5, cv = v + 0.5;
+          su += cu, sv += cv, ++n;
+          outside += cu < u0 - margin || cu > u1 + margin || cv < v0 - margin || cv > v1 + margin;
+        }
+    ASSERT_GT(n, 50);
+    EXPECT_EQ(outside, 0);
+    EXPECT_GT(su / n, u0);
+    EXPECT_LT(su / n, u1);
+    EXPECT_GT(sv / n, v0);
+    EXPECT_LT(sv / n, v1);
   }
-  EXPECT_GT(u0, c.image_width_px / 2.0) << "starboard is on the right";
-  const double margin = 3.5;
-  long n = 0, outside = 0;
-  double su = 0.0, sv = 0.0;
-  for (int v = 0; v < f.height; ++v)
-    for (int u = 0; u < f.width; ++u)
-      if (f.fan_instance[size_t(v) * f.width + u] == assetInstance(0)) {
-        const double cu = u + 0.5, cv = v + 0.5;
-        su += cu, sv += cv, ++n;
-        outside += cu < u0 - margin || cu > u1 + margin || cv < v0 - margin || cv > v1 + margin;
-      }
-  ASSERT_GT(n, 50);
-  EXPECT_EQ(outside, 0);
-  EXPECT_GT(su / n, u0);
-  EXPECT_LT(su / n, u1);
-  EXPECT_GT(sv / n, v0);
-  EXPECT_LT(sv / n, v1);
 }
 
 TEST(Renderer, ShadowFallsBehindTheAsset) {
