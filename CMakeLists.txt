@@ -28,6 +28,12 @@ endif()
 
 add_library(flsim_warnings INTERFACE)
 target_compile_options(flsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# GCC notes that 64-byte vectors are passed differently without AVX-512: flsim's only pass between
+# inlined helpers of one file, so the note (an error with FLSIM_WERROR, built without -march=native)
+# does not concern it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(flsim_warnings INTERFACE -Wno-psabi)
+endif()
 if(FLSIM_WERROR)
   target_compile_options(flsim_warnings INTERFACE -Werror)
 endif()
