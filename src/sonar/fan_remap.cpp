@@ -176,6 +176,15 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
       });
       auto c = from;
       for (const auto& [cell, pixel] : copies) *c++ = pixel, *c++ = cell;
+      // Their runs by beam.
+      copy_run_begin_.push_back(int32_t(copy_runs_.size()));
+      for (int32_t i = contest_begin_[0][size_t(s)], end = int32_t(contests_[0].size() / 2); i < end; ++i) {
+        const int32_t beam = contests_[0][2 * size_t(i) + 1] / bins;
+        if (size_t(copy_run_begin_.back()) == copy_runs_.size() || copy_runs_.back().beam != beam)
+          copy_runs_.push_back({beam, i, i + 1});
+        else
+          ++copy_runs_.back().end;
+      }
     }
     // Each record's reach becomes the highest over it and the sector's records after it.
     for (size_t k = 0; k <= size_t(kMaxContest); ++k) {
@@ -196,6 +205,7 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
   }
 
   // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
+  copy_run_begin_.push_back(int32_t(copy_runs_.size()));
   display_begin_.assign(size_t(sectors) + 1, 0);
   std::vector<int32_t> pixel_of;                        // each record's pixel
   std::vector<std::pair<int32_t, int32_t>> records_of;  // each sector's records [first, end)
@@ -276,7 +286,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   }
   display(f, sector);
   const int empty_below = emptyBelow(f, sector);
-  settle<0>(f, sector, empty_below, knows_zeros);
+  copy(f, sector, knows_zeros);
   settle<1>(f, sector, empty_below, knows_zeros);
   settle<2>(f, sector, empty_below, knows_zeros);
   settle<3>(f, sector, empty_below, knows_zeros);
@@ -308,9 +318,10 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
 
 void FanRemap::prepare(SonarFrame& f) const {
   const size_t n = size_t(sectors()) * kGroups;
-  if (f.fan_zero_from.size() != n) {
+  if (f.fan_zero_from.size() != n || f.fan_copies_written.size() != 2 * copy_runs_.size()) {
     f.fan_zero_for = 0;
     f.fan_zero_from.assign(n, 0);
+    f.fan_copies_written.assign(2 * copy_runs_.size(), 0);
   }
 }
 
@@ -405,6 +416,43 @@ void FanRemap::display(SonarFrame& f, int sector) const {
 #endif
 }
 
+void FanRemap::copy(SonarFrame& f, int sector, bool knows_zeros) const {
+  const uint16_t* __restrict pid = f.polar_instance.data();
+  const float* __restrict prange = f.polar_range.data();
+  uint16_t* __restrict fid = f.fan_instance.data();
+  float* __restrict frange = f.fan_range.data();
+  const int32_t* const records = contests_[0].data();
+  const bool extents = f.echo_lo.size() == size_t(f.beams) && f.echo_hi.size() == size_t(f.beams);
+  for (int32_t i = copy_run_begin_[size_t(sector)]; i < copy_run_begin_[size_t(sector) + 1]; ++i) {
+    const CopyRun& run = copy_runs_[size_t(i)];
+    // The cells [lo, hi) of the beam that may hold an echo. The run's cells descend, so the
+    // records that read them are [read_begin, read_end); the others' cells are 0 (a beam's rows
+    // are 0 outside its echo extent). Those out in the empty water are mostly not in the cache
+    // (no stage of this frame wrote them): a third of the copies, and most of their time.
+    const int32_t row = run.beam * bins_;
+    int32_t lo = row, hi = row + bins_;
+    if (extents) lo = row + f.echo_lo[size_t(run.beam)], hi = std::max(lo, row + f.echo_hi[size_t(run.beam)]);
+    int32_t read_begin = run.begin;
+    while (read_begin < run.end && records[2 * read_begin + 1] >= hi) ++read_begin;
+    int32_t read_end = read_begin;
+    for (; read_end < run.end; ++read_end) {
+      const int32_t p = records[2 * read_end], c = records[2 * read_end + 1];
+      if (c < lo) break;
+      fid[p] = pid[c];
+      frange[p] = prange[c];
+    }
+    // The others 0, but for those the frame knows are: all but what its last render wrote.
+    int32_t* written = copiesWritten(f, i);
+    const int32_t was_begin = knows_zeros ? written[0] : run.begin, was_end = knows_zeros ? written[1] : run.end;
+    const auto zero = [&](int32_t from, int32_t to) {
+      for (int32_t j = from; j < to; ++j) fid[records[2 * j]] = kNoEcho, frange[records[2 * j]] = 0.0f;
+    };
+    zero(was_begin, std::min(was_end, read_begin));
+    zero(std::max(was_begin, read_end), was_end);
+    if (written) written[0] = read_begin, written[1] = read_end;
+  }
+}
+
 template <int K>
 void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const {
   const float* __restrict strength = f.polar.data();
@@ -412,16 +460,14 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
   const float* __restrict prange = f.polar_range.data();
   uint16_t* __restrict fid = f.fan_instance.data();
   float* __restrict frange = f.fan_range.data();
+  static_assert(K >= 1 && K <= kMaxContest, "the copies (K = 0) are copy()'s");
   constexpr int kStride = 2 + K;
   const std::vector<int32_t>& records = contests_[K];
   const int32_t first = contest_begin_[K][size_t(sector)], last = contest_begin_[K][size_t(sector) + 1];
-  // Records from `split` on read only empty cells (the copies, in cell order, are all read).
-  int32_t split = last;
-  if constexpr (K > 0) {
-    const int32_t* reach = reach_[K].data();
-    split =
-        int32_t(std::partition_point(reach + first, reach + last, [&](int32_t k) { return k >= empty_below; }) - reach);
-  }
+  // Records from `split` on read only empty cells.
+  const int32_t* reach = reach_[K].data();
+  const int32_t split =
+      int32_t(std::partition_point(reach + first, reach + last, [&](int32_t k) { return k >= empty_below; }) - reach);
   const int32_t* __restrict r = records.data() + size_t(first) * kStride;
   const int32_t* const mid = records.data() + size_t(split) * kStride;
   const int32_t* const end = records.data() + size_t(last) * kStride;
@@ -434,7 +480,7 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
     frange[p] = prange[best];
   }
   // 0, up to where the frame is known to be 0 already (from its last render with this fan).
-  int32_t* zero_from = zeroFrom(f, sector, K);
+  int32_t* zero_from = zeroFrom(f, sector, size_t(K) - 1);
   const int32_t* const zero_end = knows_zeros ? records.data() + size_t(std::max(split, *zero_from)) * kStride : end;
   for (; r < zero_end; r += kStride) {
     fid[r[0]] = kNoEcho;

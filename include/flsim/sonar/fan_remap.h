@@ -44,8 +44,8 @@ class FanRemap {
   /// `f` must have been sized by SonarFrame::resize for this fan's sonar. Pixels outside the fan
   /// are written only if f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
-  /// sector's leading empty bins get 0 without their cells being read (but for the copies, which
-  /// are read in cell order, whatever their bins).
+  /// sector's leading empty bins get 0 without their cells being read, and so do the pixels
+  /// whose one cell is their nearest where that cell lies outside its beam's echo extent.
   void gather(SonarFrame& f, int sector) const;
 
   /// Readies `f` for a gather of every sector that leaves it knowing where it is 0 for this fan
@@ -120,15 +120,35 @@ class FanRemap {
   int emptyBelow(const SonarFrame& f, int sector) const;
 
   void display(SonarFrame& f, int sector) const;
-  static constexpr size_t kGroups = kMaxContest + 2;  // record groups a sector has: K = 0..4, overflow
+  // The copies of each sector as runs by beam: run i's records, [begin, end) of contests_[0], read
+  // cells of beam `beam` from its far end. Sector s owns runs [copy_run_begin_[s],
+  // copy_run_begin_[s + 1]).
+  struct CopyRun {
+    int32_t beam, begin, end;
+  };
+  std::vector<CopyRun> copy_runs_;
+  std::vector<int32_t> copy_run_begin_;
+  // Record groups whose suffix of empty water a frame keeps (SonarFrame::fan_zero_from): K = 1..4
+  // (group K - 1) and the overflow (group kMaxContest).
+  static constexpr size_t kGroups = kMaxContest + 1;
   /// Where `f` keeps the first record of `group` in `sector` from which it is 0 (null if `f`
   /// was not prepared for this fan's sectors).
   int32_t* zeroFrom(SonarFrame& f, int sector, size_t group) const {
     return f.fan_zero_from.size() == size_t(sectors()) * kGroups ? &f.fan_zero_from[size_t(sector) * kGroups + group]
                                                                  : nullptr;
   }
+  /// Where `f` keeps the records of copy run `run` it last wrote from their cells (null if `f` was
+  /// not prepared for this fan's runs).
+  int32_t* copiesWritten(SonarFrame& f, int32_t run) const {
+    return f.fan_copies_written.size() == 2 * copy_runs_.size() ? &f.fan_copies_written[2 * size_t(run)] : nullptr;
+  }
   /// Whether `f` knows where it is 0 for this fan.
-  bool knowsZeros(SonarFrame& f) const { return id_ != 0 && f.fan_zero_for == id_ && zeroFrom(f, 0, 0); }
+  bool knowsZeros(SonarFrame& f) const {
+    return id_ != 0 && f.fan_zero_for == id_ && zeroFrom(f, 0, 0) && (copy_runs_.empty() || copiesWritten(f, 0));
+  }
+  /// The copies of `sector`: each run's records whose cells lie in their beam's echo extent (as
+  /// `f` says; else all) are read, the rest are 0 (and left alone where `f` knows they are).
+  void copy(SonarFrame& f, int sector, bool knows_zeros) const;
   template <int K>
   void settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const;
   // The display value of a pixel from its record `q` and `w`, its four corners as bytes:

@@ -46,6 +46,9 @@ struct SonarFrame {
   /// writes into fan, fan_instance or fan_range must set it to 0.
   uint64_t fan_zero_for{0};
   std::vector<int32_t> fan_zero_from;
+  /// With fan_zero_for: per run of a sector's single-cell records (FanRemap), the records [first,
+  /// end) its last render wrote from their cells; the run's others are 0.
+  std::vector<int32_t> fan_copies_written;
 
   // Scratch (kept to avoid reallocation).
   AlignedVector<float> echo;              // [beam][bin] accumulated echo before leakage
