@@ -44,9 +44,14 @@ double processCpuSeconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-double median(std::vector<double> v) {
+// The value at fraction q of the sorted values (q = 0.5: the median, the upper one of an even count).
+double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+}
+
+double median(const std::vector<double>& v) {
+  return quantile(v, 0.5);
 }
 
 // Viewpoints circling the first asset at 6-14 m, at 4 m altitude, facing it.
@@ -114,6 +119,9 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   report["bare_raycast_fps"] = 1.0 / cast;
   report["render_fps"] = 1.0 / full;
   report["render_to_raycast_time_ratio"] = median(ratio);
+  // Its spread over the rounds (the first and third quartiles): how much the host moved it.
+  report["render_to_raycast_time_ratio_q1"] = quantile(ratio, 0.25);
+  report["render_to_raycast_time_ratio_q3"] = quantile(ratio, 0.75);
   // The same in CPU time (all threads): what the frame costs whatever else the host runs. Time
   // the host gives to other guests or processes counts to the wall ratio, not to this one.
   report["render_to_raycast_cpu_ratio"] = median(cpu_ratio);

@@ -340,8 +340,10 @@ TEST_F(Cli, BenchReportsEverySection) {
   EXPECT_GT(render_fps, 0.0);
   // The full frame casts the same rays and does more: slower than the bare cast.
   EXPECT_GT(cast_fps, render_fps);
-  // One round: the ratio is that round's frame time over its cast time.
+  // One round: the ratio is that round's frame time over its cast time, and so are its quartiles.
   EXPECT_NEAR(ratio, cast_fps / render_fps, 1e-9 * ratio);
+  EXPECT_EQ(b.at("render_to_raycast_time_ratio_q1").get<double>(), ratio);
+  EXPECT_EQ(b.at("render_to_raycast_time_ratio_q3").get<double>(), ratio);
   // In CPU time the frame costs more than the cast too (and not absurdly more: both use the cores).
   const double cpu_ratio = b.at("render_to_raycast_cpu_ratio");
   EXPECT_GT(cpu_ratio, 1.0);
@@ -378,6 +380,19 @@ TEST_F(Cli, BenchOnlyRunsTheNamedSections) {
   const RunResult bad = flsim("bench --only render,rendr --frames 1 --rounds 1 --json " + quote(bad_json.string()));
   expectOneLineError(bad, {"--only", "rendr"}, bad_json);
   EXPECT_EQ(bad.out, "");
+}
+
+// Over several rounds the ratio is the median of the rounds' ratios, between their quartiles.
+TEST_F(Cli, BenchRatioLiesBetweenItsQuartiles) {
+  const fs::path json = dir_ / "bench.json";
+  const RunResult r = flsim("bench --only render --frames 2 --rounds 5 --json " + quote(json.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json b = nlohmann::json::parse(readFile(json));
+  const double q1 = b.at("render_to_raycast_time_ratio_q1"), q3 = b.at("render_to_raycast_time_ratio_q3");
+  const double ratio = b.at("render_to_raycast_time_ratio");
+  EXPECT_GT(q1, 0.0);
+  EXPECT_LE(q1, ratio);
+  EXPECT_LE(ratio, q3);
 }
 
 // A destination that cannot be written fails before any work: nothing is measured or printed.
