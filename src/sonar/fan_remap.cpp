@@ -203,9 +203,9 @@ FanRemap::FanRemap(const ProjectionModel& model, const std::vector<double>& bear
     sector_beams_[2 * size_t(s)] = beam_lo <= beam_hi ? beam_lo : 0;
     sector_beams_[2 * size_t(s) + 1] = beam_lo <= beam_hi ? beam_hi : -1;
   }
+  copy_run_begin_.push_back(int32_t(copy_runs_.size()));
 
   // Display runs: each sector's in-fan pixels in row order, as runs of consecutive pixels.
-  copy_run_begin_.push_back(int32_t(copy_runs_.size()));
   display_begin_.assign(size_t(sectors) + 1, 0);
   std::vector<int32_t> pixel_of;                        // each record's pixel
   std::vector<std::pair<int32_t, int32_t>> records_of;  // each sector's records [first, end)

@@ -223,7 +223,7 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   const float* __restrict cos_el = cos_el_.data();
   const float* __restrict sin_el = sin_el_.data();
   const int E = config_.elevation_rays, S = config_.subbeam_rays;
-  // The sonar's axes in the map frame, and with S == 1 the beam's horizontal direction.
+  // The sonar's axes in the map frame.
   const Vec16 Xx = Vec16{} + R(0, 0), Xy = Vec16{} + R(1, 0), Xz = Vec16{} + R(2, 0);
   const Vec16 Yx = Vec16{} + R(0, 1), Yy = Vec16{} + R(1, 1), Yz = Vec16{} + R(2, 1);
   const Vec16 Zx = Vec16{} + R(0, 2), Zy = Vec16{} + R(1, 2), Zz = Vec16{} + R(2, 2);
@@ -256,17 +256,24 @@ void SonarRenderer::castBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
     store(rh.ray.dir_x, c * ux + s * Zx);
     store(rh.ray.dir_y, c * uy + s * Zy);
     store(rh.ray.dir_z, c * uz + s * Zz);
-    store(tangents.ex, c * Zx - s * ux);
-    store(tangents.ey, c * Zy - s * uy);
-    store(tangents.ez, c * Zz - s * uz);
-    store(tangents.ax, hx * Yx - hy * Xx);
-    store(tangents.ay, hx * Yy - hy * Xy);
-    store(tangents.az, hx * Yz - hy * Xz);
+    // The tangents only for a caller that takes them (the bare cast does not: it is the baseline).
+    constexpr bool kWantsTangents = std::is_invocable_v<PacketFn, int, int, const RTCRayHit16&, const PacketTangents&>;
+    if constexpr (kWantsTangents) {
+      store(tangents.ex, c * Zx - s * ux);
+      store(tangents.ey, c * Zy - s * uy);
+      store(tangents.ez, c * Zz - s * uz);
+      store(tangents.ax, hx * Yx - hy * Xx);
+      store(tangents.ay, hx * Yy - hy * Xy);
+      store(tangents.az, hx * Yz - hy * Xz);
+    }
     std::fill_n(rh.ray.tfar, kPacket, tfar);
     std::fill_n(rh.hit.geomID, kPacket, RTC_INVALID_GEOMETRY_ID);
     std::fill_n(rh.hit.instID[0], kPacket, RTC_INVALID_GEOMETRY_ID);
     rtcIntersect16(valid, scene_.handle(), &ctx, &rh);
-    on_packet(r0, count, rh, tangents);
+    if constexpr (kWantsTangents)
+      on_packet(r0, count, rh, tangents);
+    else
+      on_packet(r0, count, rh);
   }
 }
 
@@ -277,7 +284,7 @@ long SonarRenderer::castOnly(const Isometry3& X_MS) const {
   tbb::parallel_for(tbb::blocked_range<int>(0, config_.num_beams, 4), [&](const tbb::blocked_range<int>& r) {
     for (int b = r.begin(); b != r.end(); ++b) {
       long h = 0;
-      castBeam(b, R, o, [&](int, int count, const RTCRayHit16& rh, const PacketTangents&) {
+      castBeam(b, R, o, [&](int, int count, const RTCRayHit16& rh) {
         for (int l = 0; l < count; ++l) h += rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
       });
       hits[size_t(b)] = h;

@@ -59,7 +59,8 @@ class SonarRenderer {
 
  private:
   /// Casts the beam's rays as 16-ray packets; after each, on_packet(first ray, rays in the
-  /// packet, the packet with its hits, the packet's rays' tangents in the map frame).
+  /// packet, the packet with its hits[, the packet's rays' tangents in the map frame, for a
+  /// callback that takes them]).
   struct PacketTangents;
   template <typename PacketFn>
   void castBeam(int beam, const Eigen::Matrix3f& R_MS, const Eigen::Vector3f& origin, PacketFn&& on_packet) const;
