@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "../support/read_file.h"
+#include "flsim/util/image_io.h"
 
 namespace fs = std::filesystem;
 
@@ -23,6 +25,38 @@ namespace {
 using flsim::testing::readFile;
 
 constexpr double kPi = 3.14159265358979323846;
+
+// An .npy file's header fields and its data bytes (format 1.0, as flsim writes it).
+struct Npy {
+  std::string descr, shape;
+  bool fortran_order{true};
+  std::string data;
+};
+Npy readNpy(const fs::path& path) {
+  const std::string bytes = readFile(path);
+  Npy n;
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) return n;
+  const size_t header_len = size_t(uint8_t(bytes[8])) | size_t(uint8_t(bytes[9])) << 8;
+  const std::string header = bytes.substr(10, header_len);
+  const auto field = [&](const std::string& key) {
+    const size_t at = header.find("'" + key + "': ");
+    if (at == std::string::npos) return std::string();
+    const size_t from = at + key.size() + 4;
+    const size_t to = header[from] == '(' ? header.find(')', from) + 1 : header.find_first_of(",}", from);
+    return header.substr(from, to - from);
+  };
+  n.descr = field("descr");
+  n.shape = field("shape");
+  n.fortran_order = field("fortran_order") != "False";
+  n.data = bytes.substr(10 + header_len);
+  return n;
+}
+template <typename T>
+std::vector<T> npyValues(const Npy& n) {
+  std::vector<T> v(n.data.size() / sizeof(T));
+  std::memcpy(v.data(), n.data.data(), v.size() * sizeof(T));
+  return v;
+}
 
 struct RunResult {
   int exit_code{-1};
@@ -225,6 +259,116 @@ TEST_F(Cli, GoodRenderWritesEverything) {
   // The far assets (~100 m away) are out of a 20 m sonar's view.
   EXPECT_EQ(assets[2]["visible_pixels"].get<long>(), 0);
   EXPECT_EQ(assets[3]["visible_pixels"].get<long>(), 0);
+}
+
+// The files hold what the README says: images of the stated sizes and depths, float32 and
+// uint16 arrays of the polar and fan shapes in C order, and ground truth that agrees across
+// them (an id where, and only where, there is a range; the manifold's pixels as frame.json
+// counts them).
+TEST_F(Cli, RenderOutputsHoldWhatTheyClaim) {
+  const fs::path out = dir_ / "frame";
+  const RunResult r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const cv::Mat fan = flsim::readImage(out / "fan.png"), polar = flsim::readImage(out / "polar.png");
+  const cv::Mat fan_ids = flsim::readImage(out / "fan_instances.png");
+  const cv::Mat polar_ids = flsim::readImage(out / "polar_instances.png");
+  EXPECT_EQ(fan.type(), CV_8UC1);
+  EXPECT_EQ(fan.cols, 440);
+  EXPECT_EQ(fan.rows, 512);
+  EXPECT_EQ(polar.type(), CV_8UC1);
+  EXPECT_EQ(polar.cols, 512);  // one column per beam
+  EXPECT_EQ(polar.rows, 512);  // one row per range bin
+  ASSERT_EQ(fan_ids.type(), CV_16UC1);
+  ASSERT_EQ(polar_ids.type(), CV_16UC1);
+  ASSERT_EQ(fan_ids.size(), fan.size());
+
+  const Npy intensity = readNpy(out / "polar_intensity.npy"), polar_range = readNpy(out / "polar_range.npy");
+  const Npy polar_inst = readNpy(out / "polar_instances.npy"), fan_range = readNpy(out / "fan_range.npy");
+  for (const Npy* n : {&intensity, &polar_range, &polar_inst}) {
+    EXPECT_EQ(n->shape, "(512, 512)");
+    EXPECT_FALSE(n->fortran_order);
+  }
+  EXPECT_EQ(fan_range.shape, "(512, 440)");
+  EXPECT_EQ(intensity.descr, "'<f4'");
+  EXPECT_EQ(polar_range.descr, "'<f4'");
+  EXPECT_EQ(fan_range.descr, "'<f4'");
+  EXPECT_EQ(polar_inst.descr, "'<u2'");
+  ASSERT_EQ(intensity.data.size(), 512u * 512u * 4u);
+  ASSERT_EQ(fan_range.data.size(), 512u * 440u * 4u);
+  ASSERT_EQ(polar_inst.data.size(), 512u * 512u * 2u);
+
+  // Intensities: finite, non-negative, with an echo somewhere.
+  const std::vector<float> I = npyValues<float>(intensity);
+  EXPECT_TRUE(std::all_of(I.begin(), I.end(), [](float x) { return std::isfinite(x) && x >= 0.0f; }));
+  EXPECT_GT(*std::max_element(I.begin(), I.end()), 0.0f);
+  // The fan's ids and ranges agree: a range in (min range, max range) where there is an id, 0
+  // where there is none; and the ids are the seabed's and the assets'.
+  const std::vector<float> fr = npyValues<float>(fan_range);
+  long manifold = 0, seabed = 0, mismatched = 0;
+  for (int v = 0; v < fan_ids.rows; ++v)
+    for (int u = 0; u < fan_ids.cols; ++u) {
+      const uint16_t id = fan_ids.at<uint16_t>(v, u);
+      const float range = fr[size_t(v) * 440 + size_t(u)];
+      EXPECT_LE(id, 5);
+      manifold += id == 2;
+      seabed += id == 1;
+      mismatched += id == 0 ? range != 0.0f : !(range >= 0.2f && range < 20.0f);
+    }
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_GT(seabed, 10000);
+  const nlohmann::json j = nlohmann::json::parse(readFile(out / "frame.json"));
+  EXPECT_EQ(manifold, j["assets"][0]["visible_pixels"].get<long>());
+  EXPECT_GT(manifold, 100);
+  // The polar ids in the PNG and in the .npy are the same array ([bin][beam] in the image, far
+  // range at the top; [beam][bin] in the .npy).
+  const std::vector<uint16_t> pi = npyValues<uint16_t>(polar_inst);
+  long differ = 0;
+  for (int b = 0; b < 512; ++b)
+    for (int k = 0; k < 512; ++k) differ += polar_ids.at<uint16_t>(511 - k, 511 - b) != pi[size_t(b) * 512 + size_t(k)];
+  EXPECT_EQ(differ, 0);
+}
+
+// validate-projection reports every target and a summary that follows from them.
+TEST_F(Cli, ValidateProjectionReportsEveryTarget) {
+  const fs::path json = dir_ / "validation.json";
+  const RunResult r = flsim("validate-projection --ranges 2 --azimuths 3 --json " + quote(json.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("PASS"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(readFile(json));
+  ASSERT_EQ(j["targets"].size(), 6u);
+  std::vector<double> errors;
+  for (const auto& t : j["targets"]) {
+    ASSERT_EQ(t["expected_px"].size(), 2u);
+    ASSERT_EQ(t["measured_px"].size(), 2u);
+    EXPECT_GT(t["pixels"].get<long>(), 0);
+    const double du = t["measured_px"][0].get<double>() - t["expected_px"][0].get<double>();
+    const double dv = t["measured_px"][1].get<double>() - t["expected_px"][1].get<double>();
+    EXPECT_NEAR(t["error_px"].get<double>(), std::hypot(du, dv), 1e-9);
+    errors.push_back(t["error_px"].get<double>());
+  }
+  std::sort(errors.begin(), errors.end());
+  const auto& s = j["summary"];
+  EXPECT_EQ(s["count"].get<int>(), 6);
+  EXPECT_EQ(s["missed"].get<int>(), 0);
+  EXPECT_NEAR(s["max_error_px"].get<double>(), errors.back(), 1e-12);
+  EXPECT_NEAR(s["median_error_px"].get<double>(), 0.5 * (errors[2] + errors[3]), 1e-12);
+  EXPECT_LE(s["median_error_px"].get<double>(), 0.5);
+  EXPECT_LE(s["max_error_px"].get<double>(), 1.5);
+  EXPECT_TRUE(s["pass"].get<bool>());
+}
+
+// Above its tolerance validate-projection fails with one line, and its report says why.
+TEST_F(Cli, ValidateProjectionFailsAboveItsTolerance) {
+  const fs::path json = dir_ / "validation.json";
+  const RunResult r =
+      flsim("validate-projection --ranges 2 --azimuths 3 --max-px 0.000001 --json " + quote(json.string()));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.err, "flsim: error: validate-projection: errors above tolerance\n");
+  EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(readFile(json));
+  EXPECT_FALSE(j["summary"]["pass"].get<bool>());
+  EXPECT_GT(j["summary"]["max_error_px"].get<double>(), 0.000001);
+  EXPECT_DOUBLE_EQ(j["summary"]["tolerance_max_px"].get<double>(), 0.000001);
 }
 
 TEST_F(Cli, RenderIsDeterministic) {

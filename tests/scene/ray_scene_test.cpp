@@ -62,6 +62,39 @@ TEST(RayScene, SurfacesAndInstanceIds) {
   EXPECT_NEAR(rs.surface(1).inv_two_s2, 1.0 / (2.0 * 0.25 * 0.25), 1e-4);
 }
 
+// Every asset is a geometry of its own, so a hit names the asset it struck: two boxes of
+// different materials, side by side, each returns its own geometry, surface and instance id.
+TEST(RayScene, EachAssetIsAGeometryOfItsOwn) {
+  Scene s;
+  s.description.seabed.depth_m = 10.0;
+  Material steel, plastic;
+  steel.reflectivity = 0.9;
+  plastic.reflectivity = 0.4;
+  AssetSpec a;
+  a.name = "a";
+  a.pose.x = -3.0, a.pose.z = -10.0;
+  addAsset(s, a, makeBoxMesh(2.0, 2.0, 2.0), steel);
+  AssetSpec b;
+  b.name = "b";
+  b.pose.x = 3.0, b.pose.z = -10.0;
+  addAsset(s, b, makeBoxMesh(2.0, 2.0, 1.0), plastic);  // top at z = -9
+  const RayScene rs(s);
+  ASSERT_EQ(rs.assetCount(), 2u);
+  ASSERT_EQ(rs.surfaces().size(), 3u);
+  const RTCRayHit on_a = castRay(rs, Vector3(-3.2, 0.1, -5.0), Vector3(0.0, 0.0, -1.0));
+  const RTCRayHit on_b = castRay(rs, Vector3(3.2, 0.1, -5.0), Vector3(0.0, 0.0, -1.0));
+  const RTCRayHit between = castRay(rs, Vector3(0.0, 0.0, -5.0), Vector3(0.0, 0.0, -1.0));
+  ASSERT_EQ(on_a.hit.geomID, 1u);
+  ASSERT_EQ(on_b.hit.geomID, 2u);
+  EXPECT_EQ(between.hit.geomID, 0u);  // the seabed
+  EXPECT_NEAR(on_a.ray.tfar, 3.0, 1e-5);
+  EXPECT_NEAR(on_b.ray.tfar, 4.0, 1e-5);
+  EXPECT_EQ(rs.surface(on_a.hit.geomID).instance_id, 2);
+  EXPECT_EQ(rs.surface(on_b.hit.geomID).instance_id, 3);
+  EXPECT_FLOAT_EQ(rs.surface(on_a.hit.geomID).reflectivity, 0.9f);
+  EXPECT_FLOAT_EQ(rs.surface(on_b.hit.geomID).reflectivity, 0.4f);
+}
+
 TEST(RayScene, ClearanceAboveBoxTop) {
   const RayScene rs(boxScene());
   EXPECT_NEAR(rs.clearance(Vector3(0.0, 0.0, -7.0), 50.0), 1.0, 1e-4);

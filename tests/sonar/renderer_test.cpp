@@ -176,6 +176,47 @@ TEST(Renderer, ShadowFallsBehindTheAsset) {
   EXPECT_GT(box, 3);
 }
 
+// Each asset keeps its own id through the frame: two boxes 10 m ahead, one 2.5 m to starboard
+// (y < 0) and one 2.5 m to port, are in the starboard and port beams of the polar ground truth and
+// on the right and left of the fan's, each with its own id and nowhere the other's.
+TEST(Renderer, TwoAssetsKeepTheirOwnIdsOnTheirOwnSides) {
+  Scene scene;
+  scene.description.seabed.depth_m = kDepth;
+  scene.description.seabed.roughness = 0.0;
+  for (const double y : {-2.5, 2.5}) {
+    AssetSpec spec;
+    spec.name = y < 0 ? "starboard" : "port";
+    spec.pose.x = 10.0, spec.pose.y = y, spec.pose.z = -kDepth;
+    addAsset(scene, spec, makeBoxMesh(1.0, 1.0, 2.0), Material{0.9, 0.0, 0.3});
+  }
+  const RayScene rays(scene);
+  const SonarConfig c = quietConfig();
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame f;
+  r.render(sonarPose(c), 1, 0, f);
+  // Beams ascend in bearing, starboard (negative) first; the fan has starboard on the right.
+  long polar_side[2][2] = {{0, 0}, {0, 0}};  // [asset][port half]
+  for (int b = 0; b < f.beams; ++b)
+    for (int k = 0; k < f.bins; ++k)
+      for (int j = 0; j < 2; ++j)
+        polar_side[j][b >= f.beams / 2] += f.polar_instance[f.polarIndex(b, k)] == assetInstance(j);
+  long fan_side[2][2] = {{0, 0}, {0, 0}};  // [asset][left half]
+  for (int v = 0; v < f.height; ++v)
+    for (int u = 0; u < f.width; ++u)
+      for (int j = 0; j < 2; ++j)
+        fan_side[j][u < f.width / 2] += f.fan_instance[size_t(v) * f.width + u] == assetInstance(j);
+  EXPECT_GT(polar_side[0][0], 20);
+  EXPECT_EQ(polar_side[0][1], 0);
+  EXPECT_GT(polar_side[1][1], 20);
+  EXPECT_EQ(polar_side[1][0], 0);
+  EXPECT_GT(fan_side[0][0], 20);
+  EXPECT_EQ(fan_side[0][1], 0);
+  EXPECT_GT(fan_side[1][1], 20);
+  EXPECT_EQ(fan_side[1][0], 0);
+  // Mirror images of each other: about as many pixels each.
+  EXPECT_NEAR(double(fan_side[0][0]) / double(fan_side[1][1]), 1.0, 0.2);
+}
+
 // Every output array of two frames is the same, bit for bit.
 ::testing::AssertionResult sameFrame(const SonarFrame& a, const SonarFrame& b) {
   const char* differs = a.polar != b.polar                     ? "polar"
