@@ -68,6 +68,8 @@ TEST(SonarConfig, ImpossibleValuesNameTheField) {
       {"num_beams 0", [](SonarConfig& c) { c.num_beams = 0; }, {"sonar.num_beams", "0"}},
       {"nan max range", [nan](SonarConfig& c) { c.max_range_m = nan; }, {"sonar.max_range_m", "nan"}},
       {"negative max range", [](SonarConfig& c) { c.max_range_m = -5.0; }, {"sonar.max_range_m", "-5"}},
+      {"negative min range", [](SonarConfig& c) { c.min_range_m = -0.5; }, {"sonar.min_range_m", "-0.5", ">= 0"}},
+      {"fov above 180", [](SonarConfig& c) { c.horizontal_fov_rad = degToRad(200.0); }, {"sonar.horizontal_fov_deg", "200"}},
       {"negative range resolution",
        [](SonarConfig& c) { c.range_resolution_m = -0.01; },
        {"sonar.range_resolution_m", "-0.01"}},
