@@ -79,13 +79,16 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   const RayScene rays(scene);
   const SonarRenderer renderer(rays, config, scene.description.water, -scene.seabedZ());
   const auto poses = benchPoses(scene, config);
-  SonarFrame frame;
+  // The frame as render() forms it, and with the fan's range map as well (on request).
+  SonarFrame frame, ranged;
+  ranged.with_fan_range = true;
   long sink = 0;
   for (int i = 0; i < 20; ++i) {  // warm-up: page in tables, spin up the thread pool
     sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
     renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame);
+    renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), ranged);
   }
-  std::vector<double> cast_s, render_s, cpu_ratio;
+  std::vector<double> cast_s, render_s, cpu_ratio, with_range_ratio;
   std::vector<SonarRenderer::StageTimes> stages;
   for (int r = 0; r < ctx.rounds; ++r) {
     const double c0 = processCpuSeconds();
@@ -98,6 +101,9 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
       renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), frame, &round);
     auto t2 = std::chrono::steady_clock::now();
     const double c2 = processCpuSeconds();
+    for (int i = 0; i < ctx.frames; ++i) renderer.render(poses[size_t(i) % poses.size()], 1, uint64_t(i), ranged);
+    auto t3 = std::chrono::steady_clock::now();
+    with_range_ratio.push_back(seconds(t2, t3) / seconds(t0, t1));
     cast_s.push_back(seconds(t0, t1) / ctx.frames);
     render_s.push_back(seconds(t1, t2) / ctx.frames);
     cpu_ratio.push_back((c2 - c1) / (c1 - c0));
@@ -125,6 +131,7 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   // The same in CPU time (all threads): what the frame costs whatever else the host runs. Time
   // the host gives to other guests or processes counts to the wall ratio, not to this one.
   report["render_to_raycast_cpu_ratio"] = median(cpu_ratio);
+  report["render_with_fan_range_to_raycast_time_ratio"] = median(with_range_ratio);
   report["mrays_per_s"] = rays_per_frame / cast * 1e-6;
   report["raycast_hits_checksum"] = sink;
   // What the frames hold: a digest of every output array of one frame at each pose (seed 1,
@@ -132,10 +139,10 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   // a change that should not alter the images can be checked to leave it alone.
   uint64_t h = kFnv1aBasis;
   for (size_t i = 0; i < poses.size(); ++i) {
-    renderer.render(poses[i], 1, uint64_t(i), frame);
-    h = digest(frame.polar, h), h = digest(frame.polar_u8, h), h = digest(frame.polar_instance, h);
-    h = digest(frame.polar_range, h), h = digest(frame.fan, h), h = digest(frame.fan_instance, h);
-    h = digest(frame.fan_range, h);
+    renderer.render(poses[i], 1, uint64_t(i), ranged);
+    h = digest(ranged.polar, h), h = digest(ranged.polar_u8, h), h = digest(ranged.polar_instance, h);
+    h = digest(ranged.polar_range, h), h = digest(ranged.fan, h), h = digest(ranged.fan_instance, h);
+    h = digest(ranged.fan_range, h);
   }
   report["render_output_digest"] = hex64(h);
 }

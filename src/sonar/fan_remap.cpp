@@ -29,6 +29,16 @@ inline void contest(int32_t cell, const uint16_t* __restrict id, const float* __
   best = (cell & take) | (best & ~take);
 }
 
+// The winning cell of a pixel with `count` cells: the strongest that has an echo, else its
+// nearest cell.
+inline int32_t winner(const int32_t* __restrict cells, int count, int32_t nearest, const uint16_t* __restrict id,
+                      const float* __restrict strength) {
+  int32_t best = nearest;
+  uint32_t best_key = 0;
+  for (int j = 0; j < count; ++j) contest(cells[j], id, strength, best, best_key);
+  return best;
+}
+
 uint64_t nextId() {
   static std::atomic<uint64_t> last{0};
   return ++last;
@@ -276,21 +286,29 @@ std::pair<int, int> FanRemap::beamsRead(int sector) const {
 void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
+  if (!f.with_fan_range) return gather<false>(f, sector);
+  if (f.fan_range.size() != size_t(width_) * size_t(height_))
+    throw Error("fan remap: the frame asks for its fan range but its array was not sized for it");
+  gather<true>(f, sector);
+}
+
+template <bool kRanges>
+void FanRemap::gather(SonarFrame& f, int sector) const {
   const bool knows_zeros = knowsZeros(f);
   const int32_t spans_end = outside_begin_[size_t(sector) + (knows_zeros ? 0 : 1)];
   for (int32_t i = outside_begin_[size_t(sector)]; i < spans_end; ++i) {
     const Span& span = outside_[size_t(i)];
     std::fill(f.fan.begin() + span.begin, f.fan.begin() + span.end, uint8_t(0));
     std::fill(f.fan_instance.begin() + span.begin, f.fan_instance.begin() + span.end, uint16_t(0));
-    std::fill(f.fan_range.begin() + span.begin, f.fan_range.begin() + span.end, 0.0f);
+    if constexpr (kRanges) std::fill(f.fan_range.begin() + span.begin, f.fan_range.begin() + span.end, 0.0f);
   }
-  display(f, sector);
+  display<kRanges>(f, sector);
   const int empty_below = emptyBelow(f, sector);
-  copy(f, sector, knows_zeros);
-  settle<1>(f, sector, empty_below, knows_zeros);
-  settle<2>(f, sector, empty_below, knows_zeros);
-  settle<3>(f, sector, empty_below, knows_zeros);
-  settle<4>(f, sector, empty_below, knows_zeros);
+  copy<kRanges>(f, sector, knows_zeros);
+  settle<1, kRanges>(f, sector, empty_below, knows_zeros);
+  settle<2, kRanges>(f, sector, empty_below, knows_zeros);
+  settle<3, kRanges>(f, sector, empty_below, knows_zeros);
+  settle<4, kRanges>(f, sector, empty_below, knows_zeros);
   // Pixels with more cells than that.
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
@@ -298,12 +316,9 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   const int32_t* const end = overflow_.data() + overflow_begin_[size_t(sector) + 1];
   for (; r != end && r[3] >= empty_below; r += 4 + r[2]) {
     const size_t p = size_t(r[0]);
-    int32_t best = r[1];
-    const int count = r[2];
-    uint32_t best_key = 0;
-    for (int j = 0; j < count; ++j) contest(r[4 + j], pid, strength, best, best_key);
+    const int32_t best = winner(r + 4, r[2], r[1], pid, strength);
     f.fan_instance[p] = pid[best];
-    f.fan_range[p] = f.polar_range[size_t(best)];
+    if constexpr (kRanges) f.fan_range[p] = f.polar_range[size_t(best)];
   }
   // Every cell empty: 0, up to where the frame is known to be 0 already.
   int32_t* zero_from = zeroFrom(f, sector, kGroups - 1);
@@ -311,7 +326,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   const int32_t* const zero_end = knows_zeros ? overflow_.data() + std::max(split, *zero_from) : end;
   for (; r < zero_end; r += 4 + r[2]) {
     f.fan_instance[size_t(r[0])] = kNoEcho;
-    f.fan_range[size_t(r[0])] = 0.0f;
+    if constexpr (kRanges) f.fan_range[size_t(r[0])] = 0.0f;
   }
   if (zero_from) *zero_from = split;
 }
@@ -334,6 +349,7 @@ int FanRemap::emptyBelow(const SonarFrame& f, int sector) const {
   return below;
 }
 
+template <bool kRanges>
 void FanRemap::display(SonarFrame& f, int sector) const {
   const int32_t run_begin = display_begin_[size_t(sector)], run_end = display_begin_[size_t(sector) + 1];
   if (run_begin == run_end) return;
@@ -346,7 +362,7 @@ void FanRemap::display(SonarFrame& f, int sector) const {
   // at the gather's start, they made it slower.
   const auto prefetchGroundTruth = [&](const Run& run) {
     prefetchForWrite(f.fan_instance.data() + run.pixel, f.fan_instance.data() + run.pixel + run.count);
-    prefetchForWrite(f.fan_range.data() + run.pixel, f.fan_range.data() + run.pixel + run.count);
+    if constexpr (kRanges) prefetchForWrite(f.fan_range.data() + run.pixel, f.fan_range.data() + run.pixel + run.count);
   };
   // The sector's corner beams as beam pairs, in a row of their own: word (b, k) holds cells
   // (b, k) and (b + 1, k) (0 for a beam past the last), so a word and the next hold a pixel's
@@ -416,11 +432,12 @@ void FanRemap::display(SonarFrame& f, int sector) const {
 #endif
 }
 
+template <bool kRanges>
 void FanRemap::copy(SonarFrame& f, int sector, bool knows_zeros) const {
   const uint16_t* __restrict pid = f.polar_instance.data();
-  const float* __restrict prange = f.polar_range.data();
+  [[maybe_unused]] const float* __restrict prange = f.polar_range.data();
   uint16_t* __restrict fid = f.fan_instance.data();
-  float* __restrict frange = f.fan_range.data();
+  [[maybe_unused]] float* __restrict frange = f.fan_range.data();
   const int32_t* const records = contests_[0].data();
   const bool extents = f.echo_lo.size() == size_t(f.beams) && f.echo_hi.size() == size_t(f.beams);
   for (int32_t i = copy_run_begin_[size_t(sector)]; i < copy_run_begin_[size_t(sector) + 1]; ++i) {
@@ -439,13 +456,16 @@ void FanRemap::copy(SonarFrame& f, int sector, bool knows_zeros) const {
       const int32_t p = records[2 * read_end], c = records[2 * read_end + 1];
       if (c < lo) break;
       fid[p] = pid[c];
-      frange[p] = prange[c];
+      if constexpr (kRanges) frange[p] = prange[c];
     }
     // The others 0, but for those the frame knows are: all but what its last render wrote.
     int32_t* written = copiesWritten(f, i);
     const int32_t was_begin = knows_zeros ? written[0] : run.begin, was_end = knows_zeros ? written[1] : run.end;
     const auto zero = [&](int32_t from, int32_t to) {
-      for (int32_t j = from; j < to; ++j) fid[records[2 * j]] = kNoEcho, frange[records[2 * j]] = 0.0f;
+      for (int32_t j = from; j < to; ++j) {
+        fid[records[2 * j]] = kNoEcho;
+        if constexpr (kRanges) frange[records[2 * j]] = 0.0f;
+      }
     };
     zero(was_begin, std::min(was_end, read_begin));
     zero(std::max(was_begin, read_end), was_end);
@@ -453,13 +473,13 @@ void FanRemap::copy(SonarFrame& f, int sector, bool knows_zeros) const {
   }
 }
 
-template <int K>
+template <int K, bool kRanges>
 void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const {
   const float* __restrict strength = f.polar.data();
   const uint16_t* __restrict pid = f.polar_instance.data();
-  const float* __restrict prange = f.polar_range.data();
+  [[maybe_unused]] const float* __restrict prange = f.polar_range.data();
   uint16_t* __restrict fid = f.fan_instance.data();
-  float* __restrict frange = f.fan_range.data();
+  [[maybe_unused]] float* __restrict frange = f.fan_range.data();
   static_assert(K >= 1 && K <= kMaxContest, "the copies (K = 0) are copy()'s");
   constexpr int kStride = 2 + K;
   const std::vector<int32_t>& records = contests_[K];
@@ -472,19 +492,16 @@ void FanRemap::settle(SonarFrame& f, int sector, int empty_below, bool knows_zer
   const int32_t* const mid = records.data() + size_t(split) * kStride;
   const int32_t* const end = records.data() + size_t(last) * kStride;
   for (; r != mid; r += kStride) {
-    const int32_t p = r[0];
-    int32_t best = r[1];
-    uint32_t best_key = 0;
-    for (int j = 0; j < K; ++j) contest(r[2 + j], pid, strength, best, best_key);
-    fid[p] = pid[best];
-    frange[p] = prange[best];
+    const int32_t best = winner(r + 2, K, r[1], pid, strength);
+    fid[r[0]] = pid[best];
+    if constexpr (kRanges) frange[r[0]] = prange[best];
   }
   // 0, up to where the frame is known to be 0 already (from its last render with this fan).
   int32_t* zero_from = zeroFrom(f, sector, size_t(K) - 1);
   const int32_t* const zero_end = knows_zeros ? records.data() + size_t(std::max(split, *zero_from)) * kStride : end;
   for (; r < zero_end; r += kStride) {
     fid[r[0]] = kNoEcho;
-    frange[r[0]] = 0.0f;
+    if constexpr (kRanges) frange[r[0]] = 0.0f;
   }
   if (zero_from) *zero_from = split;
 }

@@ -1,5 +1,6 @@
 #include "flsim/sonar/frame_io.h"
 
+#include "flsim/util/error.h"
 #include "flsim/util/npy.h"
 
 namespace flsim {
@@ -105,6 +106,8 @@ long countInstancePixels(const SonarFrame& f, uint16_t id) {
 }
 
 void writeFrameFiles(const SonarFrame& f, StagedOutput& out, const PngOptions& png) {
+  if (!f.fan_range_formed || f.fan_range.size() != size_t(f.width) * size_t(f.height))
+    throw Error("frame files: the frame was rendered without its fan range (SonarFrame::with_fan_range)");
   writePng(out.path("fan.png"), fanImage(f), png);
   writePng(out.path("polar.png"), polarImage(f), png);
   writePng(out.path("fan_instances.png"), fanInstanceImage(f), png);

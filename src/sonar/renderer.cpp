@@ -823,6 +823,9 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
     f.echo_hi.assign(size_t(B), 0);
   }
   f.polar_rows_known = false;  // until every beam is formed
+  // The range map starts (all 0: so it is wherever the frame knows its fan is 0) or stops.
+  if (f.with_fan_range != f.fan_range_formed) f.fan_range.assign(f.with_fan_range ? f.fan.size() : 0, 0.0f);
+  f.fan_range_formed = false;  // until every sector is gathered
   remap_.prepare(f);
   double seconds[3] = {0.0, 0.0, 0.0};
   pipeline_.run(
@@ -857,6 +860,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       times ? seconds : nullptr);
   f.fan_zero_for = remap_.id();
   f.polar_rows_known = true;
+  f.fan_range_formed = f.with_fan_range;
   if (times) {
     times->form_s += seconds[0];
     times->leak_s += seconds[1];
@@ -881,7 +885,8 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   echo.assign(np, 0.0f);
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
-  fan_range.assign(nf, 0.0f);
+  fan_range.clear();
+  fan_range_formed = false;
   fan_zero_for = 0;
 }
 

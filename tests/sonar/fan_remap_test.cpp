@@ -10,6 +10,8 @@
 #include <map>
 #include <random>
 
+#include "flsim/util/error.h"
+
 namespace flsim {
 namespace {
 
@@ -69,9 +71,22 @@ void expectGatherMatchesDefinition(const Case& c) {
   }
   std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));  // stale values every pixel must overwrite
   std::fill(f.fan_instance.begin(), f.fan_instance.end(), uint16_t(0xabcd));
-  std::fill(f.fan_range.begin(), f.fan_range.end(), -7.0f);
+  f.with_fan_range = true;
+  f.fan_range.assign(f.fan.size(), -7.0f);
+  // The same polar data, gathered without the ranges (as a render that does not ask for them).
+  SonarFrame no_ranges = f;
+  no_ranges.with_fan_range = false;
+  no_ranges.fan_range.clear();
   ASSERT_EQ(remap.sectors(), int(c.sector_begin.size()) - 1);
   for (int s = remap.sectors() - 1; s >= 0; --s) remap.gather(f, s);  // any order
+  for (int s = 0; s < remap.sectors(); ++s) remap.gather(no_ranges, s);
+  EXPECT_EQ(no_ranges.fan, f.fan);
+  EXPECT_EQ(no_ranges.fan_instance, f.fan_instance);
+  EXPECT_TRUE(no_ranges.fan_range.empty());
+  // Asking for the ranges of a frame whose array was not sized for them is an error, not a
+  // write past its end.
+  no_ranges.with_fan_range = true;
+  EXPECT_THROW(remap.gather(no_ranges, 0), Error);
 
   // Cells by the pixel holding their centre.
   std::map<int, std::vector<int>> centred;
@@ -184,8 +199,11 @@ void expectGatherReadsOnlyItsBeams(const SonarConfig& config, const std::vector<
   const int beams = config.num_beams, bins = config.numRangeBins();
   const FanRemap remap(model, config.bearings(), bins, config.range_resolution_m, sector_begin);
   SonarFrame f, g;
-  f.resize(beams, bins, config.image_width_px, config.image_height_px);
-  g.resize(beams, bins, config.image_width_px, config.image_height_px);
+  for (SonarFrame* h : {&f, &g}) {
+    h->resize(beams, bins, config.image_width_px, config.image_height_px);
+    h->with_fan_range = true;
+    h->fan_range.assign(h->fan.size(), 0.0f);
+  }
   randomPolar(f, 3);
   for (int s = 0; s < remap.sectors(); ++s) {
     SCOPED_TRACE(s);

@@ -12,9 +12,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <numeric>
 
+#include "flsim/sonar/frame_io.h"
 #include "flsim/sonar/validate_projection.h"
+#include "flsim/util/error.h"
+#include "flsim/util/staged_output.h"
 #include "flsim/util/fast_math.h"
 
 namespace flsim {
@@ -217,8 +221,16 @@ TEST(Renderer, TwoAssetsKeepTheirOwnIdsOnTheirOwnSides) {
   EXPECT_NEAR(double(fan_side[0][0]) / double(fan_side[1][1]), 1.0, 0.2);
 }
 
+// A frame that asks for every output of a render: the fan's range map too.
+SonarFrame fullFrame() {
+  SonarFrame f;
+  f.with_fan_range = true;
+  return f;
+}
+
 // Every output array of two frames is the same, bit for bit.
 ::testing::AssertionResult sameFrame(const SonarFrame& a, const SonarFrame& b) {
+  if (a.fan_range_formed != b.fan_range_formed) return ::testing::AssertionFailure() << "one has its fan range";
   const char* differs = a.polar != b.polar                     ? "polar"
                         : a.polar_u8 != b.polar_u8             ? "polar_u8"
                         : a.polar_instance != b.polar_instance ? "polar_instance"
@@ -236,7 +248,7 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   const RayScene rays(scene);
   const SonarConfig c;  // speckle and noise on
   const SonarRenderer r(rays, c, scene.description.water, kDepth);
-  SonarFrame one, two;
+  SonarFrame one = fullFrame(), two = fullFrame();
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     r.render(sonarPose(c), 42, 7, one);
@@ -245,6 +257,7 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
     r.render(sonarPose(c), 42, 7, two);
   }
+  ASSERT_TRUE(one.fan_range_formed);
   EXPECT_TRUE(sameFrame(one, two));
   Isometry3 elsewhere = sonarPose(c);
   elsewhere.translation().x() += 3.0;
@@ -253,7 +266,7 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   for (const int threads : {3, 5}) {
     SCOPED_TRACE(threads);
     tbb::task_arena arena(threads);
-    SonarFrame f;
+    SonarFrame f = fullFrame();
     for (int round = 0; round < 4; ++round) {
       arena.execute([&] {
         r.render(elsewhere, 42, 7, f);
@@ -265,18 +278,63 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   // Each stage of a sector as soon as the sectors it declares it reads are through the stage
   // before, over another pose's frame: a stage reading more than it declares would read stale
   // rows, and the frame would differ.
-  SonarFrame eager;
+  SonarFrame eager = fullFrame();
   r.render(elsewhere, 42, 7, eager);
   StagePipeline::setEagerScheduleForTesting(true);
   r.render(sonarPose(c), 42, 7, eager);
   StagePipeline::setEagerScheduleForTesting(false);
   EXPECT_TRUE(sameFrame(eager, one));
-  SonarFrame other_seed;
+  SonarFrame other_seed = fullFrame();
   r.render(sonarPose(c), 43, 7, other_seed);
   EXPECT_NE(one.polar, other_seed.polar);
   SonarFrame copy = other_seed;  // a copy is a frame like any other
   r.render(sonarPose(c), 42, 7, copy);
   EXPECT_TRUE(sameFrame(copy, one));
+}
+
+TEST(Renderer, TheFanRangeMapIsFormedOnRequest) {
+  // Without the request a render leaves the range map empty and forms every other output as it
+  // would with it; with it, each pixel's range is that of the return whose id it holds.
+  const Scene scene = testScene(true);
+  const RayScene rays(scene);
+  const SonarConfig c;
+  const SonarRenderer r(rays, c, scene.description.water, kDepth);
+  SonarFrame plain, full = fullFrame();
+  r.render(sonarPose(c), 3, 0, plain);
+  r.render(sonarPose(c), 3, 0, full);
+  EXPECT_TRUE(plain.fan_range.empty());
+  EXPECT_FALSE(plain.fan_range_formed);
+  EXPECT_EQ(plain.polar, full.polar);
+  EXPECT_EQ(plain.polar_range, full.polar_range);
+  EXPECT_EQ(plain.fan, full.fan);
+  EXPECT_EQ(plain.fan_instance, full.fan_instance);
+  ASSERT_TRUE(full.fan_range_formed);
+  ASSERT_EQ(full.fan_range.size(), full.fan.size());
+  long asset_pixels = 0;
+  for (size_t p = 0; p < full.fan.size(); ++p) {
+    const float range = full.fan_range[p];
+    if (full.fan_instance[p] == kNoEcho) {
+      ASSERT_EQ(range, 0.0f) << p;
+      continue;
+    }
+    ASSERT_GE(range, c.min_range_m) << p;
+    ASSERT_LT(range, c.max_range_m) << p;
+    // A return's echo spreads over its footprint (at most max_footprint_m), so the strongest in
+    // a pixel lies within that (and the pixel's own extent, < 0.1 m) of the pixel's range.
+    const Spherical at = pixelToPolar(r.projection(), Vector2(double(p % size_t(full.width)) + 0.5,
+                                                                double(p / size_t(full.width)) + 0.5));
+    ASSERT_NEAR(range, at.range, c.imaging.max_footprint_m + 0.1) << p;
+    asset_pixels += full.fan_instance[p] >= assetInstance(0);
+  }
+  EXPECT_GT(asset_pixels, 50);
+  // A frame's files hold the range map: writing a frame rendered without it is an error.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "flsim_no_fan_range";
+  std::filesystem::remove_all(dir);
+  {
+    StagedOutput out(dir);
+    EXPECT_THROW(writeFrameFiles(plain, out), Error);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
@@ -289,7 +347,7 @@ TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
   narrow.horizontal_fov_rad = degToRad(90.0);
   const SonarRenderer rw(rays, wide, scene.description.water, kDepth);
   const SonarRenderer rn(rays, narrow, scene.description.water, kDepth);
-  SonarFrame reused, fresh;
+  SonarFrame reused = fullFrame(), fresh = fullFrame();
   rw.render(sonarPose(wide), 5, 1, reused);
   rn.render(sonarPose(narrow), 5, 1, reused);
   rn.render(sonarPose(narrow), 5, 1, fresh);
@@ -310,11 +368,10 @@ TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {
     }
   EXPECT_GT(outside, long(fresh.width) * fresh.height / 3);
   // And back: the wide fan again, as from a fresh frame.
-  SonarFrame wide_fresh;
+  SonarFrame wide_fresh = fullFrame();
   rw.render(sonarPose(wide), 5, 1, reused);
   rw.render(sonarPose(wide), 5, 1, wide_fresh);
-  EXPECT_EQ(reused.fan, wide_fresh.fan);
-  EXPECT_EQ(reused.fan_instance, wide_fresh.fan_instance);
+  EXPECT_TRUE(sameFrame(reused, wide_fresh));
 }
 
 TEST(Renderer, AFrameWrittenByOthersOrSizedForAnotherSonarRendersAsAFreshOne) {
@@ -331,7 +388,7 @@ TEST(Renderer, AFrameWrittenByOthersOrSizedForAnotherSonarRendersAsAFreshOne) {
   Pose3 vehicle;
   vehicle.z = -kDepth + 3.0;
   const Isometry3 X = vehicle.toIsometry() * c.mountPose();
-  SonarFrame fresh, f;
+  SonarFrame fresh = fullFrame(), f = fullFrame();
   r.render(X, 4, 0, fresh);
   // The echo reaches the last bin in some beams: the deposits that end there store lane by lane.
   EXPECT_TRUE(std::count(fresh.echo_hi.begin(), fresh.echo_hi.end(), fresh.bins) > 0);
@@ -345,7 +402,7 @@ TEST(Renderer, AFrameWrittenByOthersOrSizedForAnotherSonarRendersAsAFreshOne) {
   EXPECT_TRUE(sameFrame(f, fresh));
 
   // Fine to coarse (the last render's echo extents reach past the new rows' end) and back.
-  SonarFrame fresh_coarse;
+  SonarFrame fresh_coarse = fullFrame();
   r_coarse.render(X, 4, 0, fresh_coarse);
   r_coarse.render(X, 4, 0, f);
   EXPECT_EQ(f.bins, coarse.numRangeBins());
@@ -368,17 +425,23 @@ TEST(Renderer, AReusedFrameEqualsAFreshOne) {
     return vehicle.toIsometry() * c.mountPose();
   };
   const std::vector<Isometry3> poses = {at(3.0, 0.0), at(8.0, 0.0), at(1.5, 20.0), at(8.0, 60.0), at(3.0, 0.0)};
-  SonarFrame reused;
+  SonarFrame reused = fullFrame();
   for (size_t i = 0; i < poses.size(); ++i) {
-    SonarFrame fresh;
+    SonarFrame fresh = fullFrame();
     r.render(poses[i], 9, i, reused);
     r.render(poses[i], 9, i, fresh);
-    EXPECT_EQ(reused.polar, fresh.polar) << i;
-    EXPECT_EQ(reused.polar_instance, fresh.polar_instance) << i;
-    EXPECT_EQ(reused.polar_range, fresh.polar_range) << i;
-    EXPECT_EQ(reused.fan, fresh.fan) << i;
-    EXPECT_EQ(reused.fan_instance, fresh.fan_instance) << i;
-    EXPECT_EQ(reused.fan_range, fresh.fan_range) << i;
+    EXPECT_TRUE(sameFrame(reused, fresh)) << i;
+  }
+  // The same with the fan's range map asked for and not, in turn: when it starts again, the
+  // frame's knowledge of where the fan is 0 (from renders that did not form it) must not skip
+  // its pixels.
+  for (size_t i = 0; i < poses.size(); ++i) {
+    SonarFrame fresh;
+    fresh.with_fan_range = reused.with_fan_range = i % 2 == 1;
+    r.render(poses[i], 9, i, reused);
+    r.render(poses[i], 9, i, fresh);
+    EXPECT_TRUE(sameFrame(reused, fresh)) << i;
+    EXPECT_EQ(reused.fan_range.size(), i % 2 == 1 ? reused.fan.size() : 0u) << i;
   }
   // The poses differ in where the water is empty, so the skips change from frame to frame.
   SonarFrame high, low;
@@ -718,6 +781,7 @@ bool line(const void* p) {
 TEST(SonarFrame, EveryArrayStartsOnACacheLine) {
   SonarFrame f;
   f.resize(37, 101, 63, 29);  // sizes that are no multiple of a line
+  f.fan_range.assign(f.fan.size(), 0.0f);  // (as a render with_fan_range sizes it)
   const SonarFrame copy = f;
   for (const SonarFrame* g : {static_cast<const SonarFrame*>(&f), &copy}) {
     EXPECT_TRUE(line(g->polar.data()));

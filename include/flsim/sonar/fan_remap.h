@@ -33,8 +33,8 @@ class FanRemap {
   /// The beams [first, last] whose polar cells gather(f, sector) reads (first > last: none).
   std::pair<int, int> beamsRead(int sector) const;
 
-  /// Forms the three fan images of `f` (fan, fan_instance, fan_range) over one sector's pixels
-  /// from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
+  /// Forms the fan images of `f` (fan, fan_instance, and fan_range if f.with_fan_range) over one
+  /// sector's pixels from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
   /// wider than a beam (at 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the
   /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel
   /// holding its centre and the pixel keeps the id and range of its strongest cell (by f.polar,
@@ -46,6 +46,9 @@ class FanRemap {
   /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
   /// sector's leading empty bins get 0 without their cells being read, and so do the pixels
   /// whose one cell is their nearest where that cell lies outside its beam's echo extent.
+  void gather(SonarFrame& f, int sector) const;
+  /// (gather() with or without the ranges.)
+  template <bool kRanges>
   void gather(SonarFrame& f, int sector) const;
 
   /// Readies `f` for a gather of every sector that leaves it knowing where it is 0 for this fan
@@ -119,6 +122,7 @@ class FanRemap {
   /// Bins below this are empty in every beam sector `s` reads (0 if `f` does not say).
   int emptyBelow(const SonarFrame& f, int sector) const;
 
+  template <bool kRanges>
   void display(SonarFrame& f, int sector) const;
   // The copies of each sector as runs by beam: run i's records, [begin, end) of contests_[0], read
   // cells of beam `beam` from its far end. Sector s owns runs [copy_run_begin_[s],
@@ -148,8 +152,9 @@ class FanRemap {
   }
   /// The copies of `sector`: each run's records whose cells lie in their beam's echo extent (as
   /// `f` says; else all) are read, the rest are 0 (and left alone where `f` knows they are).
+  template <bool kRanges>
   void copy(SonarFrame& f, int sector, bool knows_zeros) const;
-  template <int K>
+  template <int K, bool kRanges>
   void settle(SonarFrame& f, int sector, int empty_below, bool knows_zeros) const;
   // The display value of a pixel from its record `q` and `w`, its four corners as bytes:
   // (b0, k0), (b0 + 1, k0), (b0, k0 + 1), (b0 + 1, k0 + 1). On uint32_t, or on vectors of them.
