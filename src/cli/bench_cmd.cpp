@@ -79,9 +79,9 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   const RayScene rays(scene);
   const SonarRenderer renderer(rays, config, scene.description.water, -scene.seabedZ());
   const auto poses = benchPoses(scene, config);
-  // The frame as render() forms it, and with the fan's range map as well (on request).
+  // The frame as render() forms it, and with the range maps as well (on request).
   SonarFrame frame, ranged;
-  ranged.with_fan_range = true;
+  ranged.with_ranges = true;
   long sink = 0;
   for (int i = 0; i < 20; ++i) {  // warm-up: page in tables, spin up the thread pool
     sink += renderer.castOnly(poses[size_t(i) % poses.size()]);
@@ -131,7 +131,7 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
   // The same in CPU time (all threads): what the frame costs whatever else the host runs. Time
   // the host gives to other guests or processes counts to the wall ratio, not to this one.
   report["render_to_raycast_cpu_ratio"] = median(cpu_ratio);
-  report["render_with_fan_range_to_raycast_time_ratio"] = median(with_range_ratio);
+  report["render_with_ranges_to_raycast_time_ratio"] = median(with_range_ratio);
   report["mrays_per_s"] = rays_per_frame / cast * 1e-6;
   report["raycast_hits_checksum"] = sink;
   // What the frames hold: a digest of every output array of one frame at each pose (seed 1,

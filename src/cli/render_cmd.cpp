@@ -50,7 +50,7 @@ void runRender(const RenderArgs& a) {
 
   StagedOutput out(a.out);
   SonarFrame frame;
-  frame.with_fan_range = true;
+  frame.with_ranges = true;
   renderer.render(X_MS, a.seed, 0, frame);
   writeFrameFiles(frame, out);
   const nlohmann::json meta = frameJson(scene, renderer, frame, X_MB, X_MS, a.seed);

@@ -286,9 +286,9 @@ std::pair<int, int> FanRemap::beamsRead(int sector) const {
 void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
-  if (!f.with_fan_range) return gather<false>(f, sector);
-  if (f.fan_range.size() != size_t(width_) * size_t(height_))
-    throw Error("fan remap: the frame asks for its fan range but its array was not sized for it");
+  if (!f.with_ranges) return gather<false>(f, sector);
+  if (f.fan_range.size() != size_t(width_) * size_t(height_) || f.polar_range.size() != f.polar.size())
+    throw Error("fan remap: the frame asks for its range maps but their arrays were not sized for them");
   gather<true>(f, sector);
 }
 

@@ -319,14 +319,15 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
   float* __restrict echo = &f.echo[row];
   float* __restrict peak = peak_row.data();
   uint16_t* __restrict inst = &f.polar_instance[row];
-  float* __restrict range = &f.polar_range[row];
+  const bool ranges = f.with_ranges;  // (else the range row is not there)
+  float* __restrict range = ranges ? f.polar_range.data() + row : nullptr;
   uint32_t* __restrict keys = key_row.data();
   {
     const int lo = f.echo_lo[size_t(beam)], hi = f.echo_hi[size_t(beam)];
     if (lo < hi) {
       std::fill(echo + lo, echo + hi, 0.0f);
       std::fill(inst + lo, inst + hi, uint16_t(0));
-      std::fill(range + lo, range + hi, 0.0f);
+      if (ranges) std::fill(range + lo, range + hi, 0.0f);
     }
   }
 
@@ -611,13 +612,15 @@ void SonarRenderer::formBeam(int beam, const Eigen::Matrix3f& R, const Eigen::Ve
       store(keys + b, take ? key : load<Vec16u>(keys + b));
       if constexpr (decltype(whole)::value) {
         store(echo + b, load<Vec16>(echo + b) + c);
-        store(range + b, take ? t : load<Vec16>(range + b));
+        if (ranges) store(range + b, take ? t : load<Vec16>(range + b));
         const Vec16s take16 = __builtin_convertvector(take, Vec16s);
         store(inst + b, take16 ? instance : load<Vec16s>(inst + b));
       } else {
         for (int l = 0; l < bins_ - b; ++l) {
           echo[b + l] += c[l];
-          if (take[l]) range[b + l] = t_hit, inst[b + l] = ht.instance[size_t(j)];
+          if (!take[l]) continue;
+          inst[b + l] = ht.instance[size_t(j)];
+          if (ranges) range[b + l] = t_hit;
         }
       }
     };
@@ -824,8 +827,13 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   }
   f.polar_rows_known = false;  // until every beam is formed
   // The range map starts (all 0: so it is wherever the frame knows its fan is 0) or stops.
-  if (f.with_fan_range != f.fan_range_formed) f.fan_range.assign(f.with_fan_range ? f.fan.size() : 0, 0.0f);
-  f.fan_range_formed = false;  // until every sector is gathered
+  // The range maps start (all 0: so they are wherever the frame knows its rows and fan are 0)
+  // or stop.
+  if (f.with_ranges != f.ranges_formed) {
+    f.polar_range.assign(f.with_ranges ? f.polar.size() : 0, 0.0f);
+    f.fan_range.assign(f.with_ranges ? f.fan.size() : 0, 0.0f);
+  }
+  f.ranges_formed = false;  // until every sector is gathered
   remap_.prepare(f);
   double seconds[3] = {0.0, 0.0, 0.0};
   pipeline_.run(
@@ -846,7 +854,8 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
               if (lo < hi) {
                 prefetchForWrite(&f.echo[next + size_t(lo)], &f.echo[next + size_t(hi)]);
                 prefetchForWrite(&f.polar_instance[next + size_t(lo)], &f.polar_instance[next + size_t(hi)]);
-                prefetchForWrite(&f.polar_range[next + size_t(lo)], &f.polar_range[next + size_t(hi)]);
+                if (f.with_ranges)
+                  prefetchForWrite(&f.polar_range[next + size_t(lo)], &f.polar_range[next + size_t(hi)]);
               }
             }
             formBeam(b, R, o, seed, frame_index, f, sum);
@@ -860,7 +869,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
       times ? seconds : nullptr);
   f.fan_zero_for = remap_.id();
   f.polar_rows_known = true;
-  f.fan_range_formed = f.with_fan_range;
+  f.ranges_formed = f.with_ranges;
   if (times) {
     times->form_s += seconds[0];
     times->leak_s += seconds[1];
@@ -881,12 +890,12 @@ void SonarFrame::resize(int n_beams, int n_bins, int w, int h) {
   polar.assign(np, 0.0f);
   polar_u8.assign(np, 0);
   polar_instance.assign(np, 0);
-  polar_range.assign(np, 0.0f);
+  polar_range.clear();  // (a render sizes the range maps if it forms them)
   echo.assign(np, 0.0f);
   fan.assign(nf, 0);
   fan_instance.assign(nf, 0);
   fan_range.clear();
-  fan_range_formed = false;
+  ranges_formed = false;
   fan_zero_for = 0;
 }
 

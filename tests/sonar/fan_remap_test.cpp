@@ -24,6 +24,14 @@ struct Case {
   bool echo_extents = false;
 };
 
+// Sizes the frame (`f` with its range maps, as a render that asks for them).
+void sizeFrame(SonarFrame& f, int beams, int bins, int width, int height) {
+  f.resize(beams, bins, width, height);
+  f.with_ranges = true;
+  f.polar_range.assign(f.polar.size(), 0.0f);
+  f.fan_range.assign(f.fan.size(), 0.0f);
+}
+
 // Fills the polar arrays with random values: ids 0 (no echo) in about a third of the cells.
 void randomPolar(SonarFrame& f, uint32_t seed) {
   std::mt19937 rng(seed);
@@ -47,7 +55,7 @@ void expectGatherMatchesDefinition(const Case& c) {
   const double bin_m = config.range_resolution_m;
   const FanRemap remap(model, bearings, bins, bin_m, c.sector_begin);
   SonarFrame f;
-  f.resize(beams, bins, W, H);
+  sizeFrame(f, beams, bins, W, H);
   randomPolar(f, 7);
   long empty_cells = 0;
   if (c.echo_extents) {
@@ -71,11 +79,11 @@ void expectGatherMatchesDefinition(const Case& c) {
   }
   std::fill(f.fan.begin(), f.fan.end(), uint8_t(0xab));  // stale values every pixel must overwrite
   std::fill(f.fan_instance.begin(), f.fan_instance.end(), uint16_t(0xabcd));
-  f.with_fan_range = true;
-  f.fan_range.assign(f.fan.size(), -7.0f);
+  std::fill(f.fan_range.begin(), f.fan_range.end(), -7.0f);
   // The same polar data, gathered without the ranges (as a render that does not ask for them).
   SonarFrame no_ranges = f;
-  no_ranges.with_fan_range = false;
+  no_ranges.with_ranges = false;
+  no_ranges.polar_range.clear();
   no_ranges.fan_range.clear();
   ASSERT_EQ(remap.sectors(), int(c.sector_begin.size()) - 1);
   for (int s = remap.sectors() - 1; s >= 0; --s) remap.gather(f, s);  // any order
@@ -83,9 +91,11 @@ void expectGatherMatchesDefinition(const Case& c) {
   EXPECT_EQ(no_ranges.fan, f.fan);
   EXPECT_EQ(no_ranges.fan_instance, f.fan_instance);
   EXPECT_TRUE(no_ranges.fan_range.empty());
-  // Asking for the ranges of a frame whose array was not sized for them is an error, not a
-  // write past its end.
-  no_ranges.with_fan_range = true;
+  // Asking for the ranges of a frame whose arrays were not sized for them is an error, not a
+  // read or write past their end.
+  no_ranges.with_ranges = true;
+  EXPECT_THROW(remap.gather(no_ranges, 0), Error);
+  no_ranges.fan_range.assign(no_ranges.fan.size(), 0.0f);
   EXPECT_THROW(remap.gather(no_ranges, 0), Error);
 
   // Cells by the pixel holding their centre.
@@ -199,11 +209,7 @@ void expectGatherReadsOnlyItsBeams(const SonarConfig& config, const std::vector<
   const int beams = config.num_beams, bins = config.numRangeBins();
   const FanRemap remap(model, config.bearings(), bins, config.range_resolution_m, sector_begin);
   SonarFrame f, g;
-  for (SonarFrame* h : {&f, &g}) {
-    h->resize(beams, bins, config.image_width_px, config.image_height_px);
-    h->with_fan_range = true;
-    h->fan_range.assign(h->fan.size(), 0.0f);
-  }
+  for (SonarFrame* h : {&f, &g}) sizeFrame(*h, beams, bins, config.image_width_px, config.image_height_px);
   randomPolar(f, 3);
   for (int s = 0; s < remap.sectors(); ++s) {
     SCOPED_TRACE(s);

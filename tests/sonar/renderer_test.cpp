@@ -221,16 +221,16 @@ TEST(Renderer, TwoAssetsKeepTheirOwnIdsOnTheirOwnSides) {
   EXPECT_NEAR(double(fan_side[0][0]) / double(fan_side[1][1]), 1.0, 0.2);
 }
 
-// A frame that asks for every output of a render: the fan's range map too.
+// A frame that asks for every output of a render: the range maps too.
 SonarFrame fullFrame() {
   SonarFrame f;
-  f.with_fan_range = true;
+  f.with_ranges = true;
   return f;
 }
 
 // Every output array of two frames is the same, bit for bit.
 ::testing::AssertionResult sameFrame(const SonarFrame& a, const SonarFrame& b) {
-  if (a.fan_range_formed != b.fan_range_formed) return ::testing::AssertionFailure() << "one has its fan range";
+  if (a.ranges_formed != b.ranges_formed) return ::testing::AssertionFailure() << "one has its fan range";
   const char* differs = a.polar != b.polar                     ? "polar"
                         : a.polar_u8 != b.polar_u8             ? "polar_u8"
                         : a.polar_instance != b.polar_instance ? "polar_instance"
@@ -257,7 +257,7 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
     r.render(sonarPose(c), 42, 7, two);
   }
-  ASSERT_TRUE(one.fan_range_formed);
+  ASSERT_TRUE(one.ranges_formed);
   EXPECT_TRUE(sameFrame(one, two));
   Isometry3 elsewhere = sonarPose(c);
   elsewhere.translation().x() += 3.0;
@@ -292,9 +292,10 @@ TEST(Renderer, SameOutputForAnyThreadCount) {
   EXPECT_TRUE(sameFrame(copy, one));
 }
 
-TEST(Renderer, TheFanRangeMapIsFormedOnRequest) {
-  // Without the request a render leaves the range map empty and forms every other output as it
-  // would with it; with it, each pixel's range is that of the return whose id it holds.
+TEST(Renderer, TheRangeMapsAreFormedOnRequest) {
+  // Without the request a render leaves the range maps empty and forms every other output as it
+  // would with them; with it, each cell's and pixel's range is that of the return whose id it
+  // holds.
   const Scene scene = testScene(true);
   const RayScene rays(scene);
   const SonarConfig c;
@@ -302,14 +303,35 @@ TEST(Renderer, TheFanRangeMapIsFormedOnRequest) {
   SonarFrame plain, full = fullFrame();
   r.render(sonarPose(c), 3, 0, plain);
   r.render(sonarPose(c), 3, 0, full);
+  EXPECT_TRUE(plain.polar_range.empty());
   EXPECT_TRUE(plain.fan_range.empty());
-  EXPECT_FALSE(plain.fan_range_formed);
+  EXPECT_FALSE(plain.ranges_formed);
   EXPECT_EQ(plain.polar, full.polar);
-  EXPECT_EQ(plain.polar_range, full.polar_range);
+  EXPECT_EQ(plain.polar_u8, full.polar_u8);
+  EXPECT_EQ(plain.polar_instance, full.polar_instance);
   EXPECT_EQ(plain.fan, full.fan);
   EXPECT_EQ(plain.fan_instance, full.fan_instance);
-  ASSERT_TRUE(full.fan_range_formed);
+  ASSERT_TRUE(full.ranges_formed);
+  ASSERT_EQ(full.polar_range.size(), full.polar.size());
   ASSERT_EQ(full.fan_range.size(), full.fan.size());
+  // A return's echo spreads over its footprint (at most max_footprint_m), so the strongest in a
+  // cell lies within that (and half a bin) of the cell's centre.
+  long asset_cells = 0;
+  for (int b = 0; b < full.beams; ++b)
+    for (int k = 0; k < full.bins; ++k) {
+      const size_t i = full.polarIndex(b, k);
+      if (full.polar_instance[i] == kNoEcho) {
+        ASSERT_EQ(full.polar_range[i], 0.0f) << b << "," << k;
+        continue;
+      }
+      ASSERT_GE(full.polar_range[i], c.min_range_m) << b << "," << k;
+      ASSERT_LT(full.polar_range[i], c.max_range_m) << b << "," << k;
+      ASSERT_NEAR(full.polar_range[i], (k + 0.5) * c.range_resolution_m,
+                  c.imaging.max_footprint_m + c.range_resolution_m)
+          << b << "," << k;
+      asset_cells += full.polar_instance[i] >= assetInstance(0);
+    }
+  EXPECT_GT(asset_cells, 50);
   long asset_pixels = 0;
   for (size_t p = 0; p < full.fan.size(); ++p) {
     const float range = full.fan_range[p];
@@ -319,16 +341,15 @@ TEST(Renderer, TheFanRangeMapIsFormedOnRequest) {
     }
     ASSERT_GE(range, c.min_range_m) << p;
     ASSERT_LT(range, c.max_range_m) << p;
-    // A return's echo spreads over its footprint (at most max_footprint_m), so the strongest in
-    // a pixel lies within that (and the pixel's own extent, < 0.1 m) of the pixel's range.
+    // Likewise in a pixel (whose own extent is < 0.1 m).
     const Spherical at = pixelToPolar(r.projection(), Vector2(double(p % size_t(full.width)) + 0.5,
                                                                 double(p / size_t(full.width)) + 0.5));
     ASSERT_NEAR(range, at.range, c.imaging.max_footprint_m + 0.1) << p;
     asset_pixels += full.fan_instance[p] >= assetInstance(0);
   }
   EXPECT_GT(asset_pixels, 50);
-  // A frame's files hold the range map: writing a frame rendered without it is an error.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "flsim_no_fan_range";
+  // A frame's files hold the range maps: writing a frame rendered without them is an error.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "flsim_no_range_maps";
   std::filesystem::remove_all(dir);
   {
     StagedOutput out(dir);
@@ -432,15 +453,16 @@ TEST(Renderer, AReusedFrameEqualsAFreshOne) {
     r.render(poses[i], 9, i, fresh);
     EXPECT_TRUE(sameFrame(reused, fresh)) << i;
   }
-  // The same with the fan's range map asked for and not, in turn: when it starts again, the
-  // frame's knowledge of where the fan is 0 (from renders that did not form it) must not skip
-  // its pixels.
+  // The same with the range maps asked for and not, in turn: when they start again, the frame's
+  // knowledge of where its rows and fan are 0 (from renders that did not form them) must hold
+  // for them too.
   for (size_t i = 0; i < poses.size(); ++i) {
     SonarFrame fresh;
-    fresh.with_fan_range = reused.with_fan_range = i % 2 == 1;
+    fresh.with_ranges = reused.with_ranges = i % 2 == 1;
     r.render(poses[i], 9, i, reused);
     r.render(poses[i], 9, i, fresh);
     EXPECT_TRUE(sameFrame(reused, fresh)) << i;
+    EXPECT_EQ(reused.polar_range.size(), i % 2 == 1 ? reused.polar.size() : 0u) << i;
     EXPECT_EQ(reused.fan_range.size(), i % 2 == 1 ? reused.fan.size() : 0u) << i;
   }
   // The poses differ in where the water is empty, so the skips change from frame to frame.
@@ -781,7 +803,8 @@ bool line(const void* p) {
 TEST(SonarFrame, EveryArrayStartsOnACacheLine) {
   SonarFrame f;
   f.resize(37, 101, 63, 29);  // sizes that are no multiple of a line
-  f.fan_range.assign(f.fan.size(), 0.0f);  // (as a render with_fan_range sizes it)
+  f.polar_range.assign(f.polar.size(), 0.0f);  // (as a render with_ranges sizes them)
+  f.fan_range.assign(f.fan.size(), 0.0f);
   const SonarFrame copy = f;
   for (const SonarFrame* g : {static_cast<const SonarFrame*>(&f), &copy}) {
     EXPECT_TRUE(line(g->polar.data()));

@@ -33,7 +33,8 @@ class FanRemap {
   /// The beams [first, last] whose polar cells gather(f, sector) reads (first > last: none).
   std::pair<int, int> beamsRead(int sector) const;
 
-  /// Forms the fan images of `f` (fan, fan_instance, and fan_range if f.with_fan_range) over one
+  /// Forms the fan images of `f` (fan, fan_instance, and fan_range if f.with_ranges: from
+  /// polar_range, which must be there then) over one
   /// sector's pixels from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
   /// wider than a beam (at 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the
   /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel

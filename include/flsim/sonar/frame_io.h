@@ -30,7 +30,7 @@ long countInstancePixels(const SonarFrame& f, uint16_t instance_id);
 
 /// Writes fan.png, polar.png, fan_instances.png (16 bit), polar_instances.png (16 bit) and the
 /// float/ground-truth arrays polar_intensity.npy, polar_range.npy, polar_instances.npy,
-/// fan_range.npy into `out`. The frame must have been rendered with_fan_range.
+/// fan_range.npy into `out`. The frame must have been rendered with_ranges.
 void writeFrameFiles(const SonarFrame& f, StagedOutput& out, const PngOptions& png = {});
 
 /// frame.json content of `flsim render`.

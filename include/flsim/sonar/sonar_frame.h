@@ -34,16 +34,16 @@ struct SonarFrame {
   AlignedVector<float> polar;              // linear intensity after TVG (what is compressed)
   AlignedVector<uint8_t> polar_u8;         // display value
   AlignedVector<uint16_t> polar_instance;  // strongest-return instance id
-  AlignedVector<float> polar_range;        // [m] range of that return (0 = none)
+  AlignedVector<float> polar_range;        // [m] range of that return (0 = none); with_ranges
   AlignedVector<uint8_t> fan;
   AlignedVector<uint16_t> fan_instance;
-  /// [m] range of the return whose id fan_instance holds (0 where it holds none), formed only
-  /// with_fan_range; else a render leaves it empty, so it never holds another frame's ranges.
-  AlignedVector<float> fan_range;
-  /// Set before a render to have it form fan_range too, in the same pass over the fan as the
-  /// ids. Off by default: the datasets' labels and the missions' perception read the ids, and only
-  /// the writers of frame files the ranges, which cost 5 % of a frame.
-  bool with_fan_range{false};
+  AlignedVector<float> fan_range;  // [m] range of the return whose id fan_instance holds; with_ranges
+  /// Set before a render to have it form the ground-truth range maps too, polar_range and
+  /// fan_range, with the ids (the fan's in the same pass). Off by default, and a render then
+  /// leaves both empty, so they never hold another frame's ranges: the datasets' labels and the
+  /// missions' perception read the ids, only the writers of frame files the ranges, and forming
+  /// them cost 5 % of a frame.
+  bool with_ranges{false};
   AlignedVector<float> fan_intensity;  // linear intensity, bilinear (only if requested)
   /// The FanRemap::id() of the fan for which this frame knows where its fan arrays are 0 (0:
   /// for none): the pixels outside the fan (40% of the default image), and in each sector the
@@ -65,8 +65,8 @@ struct SonarFrame {
   /// those bins before it forms a beam. Whatever else writes into those arrays (or into echo_lo
   /// and echo_hi) must set it to false.
   bool polar_rows_known{false};
-  /// Whether fan_range holds the ranges of the last render (it asked for them).
-  bool fan_range_formed{false};
+  /// Whether polar_range and fan_range hold the ranges of the last render (it asked for them).
+  bool ranges_formed{false};
 
   void resize(int n_beams, int n_bins, int w, int h);
   size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
