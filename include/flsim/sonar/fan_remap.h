@@ -33,20 +33,20 @@ class FanRemap {
   /// The beams [first, last] whose polar cells gather(f, sector) reads (first > last: none).
   std::pair<int, int> beamsRead(int sector) const;
 
-  /// Forms the fan images of `f` (fan, fan_instance, and fan_range if f.with_ranges: from
-  /// polar_range, which must be there then) over one
-  /// sector's pixels from its polar arrays: bilinear display values, and the ground truth. A fan pixel is often
-  /// wider than a beam (at 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the
-  /// nearest cell would drop thin objects; instead every polar cell is splatted onto the pixel
-  /// holding its centre and the pixel keeps the id and range of its strongest cell (by f.polar,
-  /// among cells with an echo: it compares their contestKey()); pixels no cell centre falls in
-  /// (where the polar grid is coarser than the fan) take the nearest cell. Pixels outside the
-  /// fan get 0. Sectors are disjoint and together cover the image, so they can run in parallel.
-  /// `f` must have been sized by SonarFrame::resize for this fan's sonar. Pixels outside the fan
-  /// are written only if f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty
-  /// (f.echo_lo / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the
-  /// sector's leading empty bins get 0 without their cells being read, and so do the pixels
-  /// whose one cell is their nearest where that cell lies outside its beam's echo extent.
+  /// Forms the fan images of `f` (fan, fan_instance, and fan_range if f.with_ranges, from
+  /// polar_range, which must be there then) over one sector's pixels from its polar arrays:
+  /// bilinear display values, and the ground truth. A fan pixel is often wider than a beam (at
+  /// 5 m, one of 440 px spans 4 beams of 512), so sampling ids at the nearest cell would drop
+  /// thin objects; instead every polar cell is splatted onto the pixel holding its centre and
+  /// the pixel keeps the id and range of its strongest cell (by f.polar, among cells with an
+  /// echo: it compares their contestKey()); pixels no cell centre falls in (where the polar grid
+  /// is coarser than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are
+  /// disjoint and together cover the image, so they can run in parallel. `f` must have been
+  /// sized by SonarFrame::resize for this fan's sonar. Pixels outside the fan are written only
+  /// if f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty (f.echo_lo
+  /// / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the sector's
+  /// leading empty bins get 0 without their cells being read, and so do the pixels whose one
+  /// cell is their nearest where that cell lies outside its beam's echo extent.
   void gather(SonarFrame& f, int sector) const;
   /// (gather() with or without the ranges.)
   template <bool kRanges>

@@ -34,7 +34,8 @@ class SonarRenderer {
     double gather_s{0.0};  // the fan images and their ground truth
   };
 
-  /// Renders the frame seen from X_MS (the sonar frame in the map frame).
+  /// Renders the frame seen from X_MS (the sonar frame in the map frame): every output array of
+  /// SonarFrame, the range maps only if frame.with_ranges.
   /// `seed` fixes the speckle of the scene; `frame_index` the per-frame noise. With `times`,
   /// each stage's wall time is added to it (the output does not change).
   void render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_index, SonarFrame& frame,
