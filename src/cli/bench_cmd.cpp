@@ -145,6 +145,15 @@ void renderBench(const BenchContext& ctx, nlohmann::json& report) {
     h = digest(ranged.fan_range, h);
   }
   report["render_output_digest"] = hex64(h);
+  // The same of the frame as render() forms it without the range maps (what the datasets and
+  // missions get), whose other arrays must be those of the frame with them.
+  uint64_t d = kFnv1aBasis;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    renderer.render(poses[i], 1, uint64_t(i), frame);
+    d = digest(frame.polar, d), d = digest(frame.polar_u8, d), d = digest(frame.polar_instance, d);
+    d = digest(frame.fan, d), d = digest(frame.fan_instance, d);
+  }
+  report["render_default_frame_digest"] = hex64(d);
 }
 const BenchRegistrar kRenderBench{10, "render", renderBench};
 

@@ -826,12 +826,15 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
     f.echo_hi.assign(size_t(B), 0);
   }
   f.polar_rows_known = false;  // until every beam is formed
-  // The range map starts (all 0: so it is wherever the frame knows its fan is 0) or stops.
-  // The range maps start (all 0: so they are wherever the frame knows its rows and fan are 0)
-  // or stop.
-  if (f.with_ranges != f.ranges_formed) {
-    f.polar_range.assign(f.with_ranges ? f.polar.size() : 0, 0.0f);
-    f.fan_range.assign(f.with_ranges ? f.fan.size() : 0, 0.0f);
+  // The range maps: none without the request (nor what a render that threw left of them); with
+  // it, kept from the last render that formed them, else started at 0 (so they are wherever
+  // the frame knows its rows and fan are 0), and at their size whatever a caller did to them.
+  if (!f.with_ranges) {
+    f.polar_range.clear();
+    f.fan_range.clear();
+  } else if (!f.ranges_formed || f.polar_range.size() != f.polar.size() || f.fan_range.size() != f.fan.size()) {
+    f.polar_range.assign(f.polar.size(), 0.0f);
+    f.fan_range.assign(f.fan.size(), 0.0f);
   }
   f.ranges_formed = false;  // until every sector is gathered
   remap_.prepare(f);

@@ -230,7 +230,7 @@ SonarFrame fullFrame() {
 
 // Every output array of two frames is the same, bit for bit.
 ::testing::AssertionResult sameFrame(const SonarFrame& a, const SonarFrame& b) {
-  if (a.ranges_formed != b.ranges_formed) return ::testing::AssertionFailure() << "one has its fan range";
+  if (a.ranges_formed != b.ranges_formed) return ::testing::AssertionFailure() << "only one has its range maps";
   const char* differs = a.polar != b.polar                     ? "polar"
                         : a.polar_u8 != b.polar_u8             ? "polar_u8"
                         : a.polar_instance != b.polar_instance ? "polar_instance"
@@ -356,6 +356,18 @@ TEST(Renderer, TheRangeMapsAreFormedOnRequest) {
     EXPECT_THROW(writeFrameFiles(plain, out), Error);
   }
   EXPECT_FALSE(std::filesystem::exists(dir));
+  // A frame that had them and no longer asks for them is left without them; one whose maps a
+  // caller emptied while asking for them gets them back whole.
+  SonarFrame was_full = full;
+  was_full.with_ranges = false;
+  r.render(sonarPose(c), 3, 0, was_full);
+  EXPECT_TRUE(was_full.polar_range.empty());
+  EXPECT_TRUE(was_full.fan_range.empty());
+  SonarFrame emptied = full;
+  emptied.polar_range.clear();
+  emptied.fan_range.resize(7);
+  r.render(sonarPose(c), 3, 0, emptied);
+  EXPECT_TRUE(sameFrame(emptied, full));
 }
 
 TEST(Renderer, AFrameReusedForAnotherFanIsZeroOutsideIt) {

@@ -42,11 +42,12 @@ class FanRemap {
   /// echo: it compares their contestKey()); pixels no cell centre falls in (where the polar grid
   /// is coarser than the fan) take the nearest cell. Pixels outside the fan get 0. Sectors are
   /// disjoint and together cover the image, so they can run in parallel. `f` must have been
-  /// sized by SonarFrame::resize for this fan's sonar. Pixels outside the fan are written only
-  /// if f.fan_zero_for is not id(). Where `f` says which bins of each beam are empty (f.echo_lo
-  /// / f.echo_hi, as the renderer fills them), pixels whose cells all lie in the sector's
-  /// leading empty bins get 0 without their cells being read, and so do the pixels whose one
-  /// cell is their nearest where that cell lies outside its beam's echo extent.
+  /// sized by SonarFrame::resize for this fan's sonar (and its range maps to match, if asked
+  /// for). Pixels outside the fan are written only if f.fan_zero_for is not id(). Where `f` says
+  /// which bins of each beam are empty (f.echo_lo / f.echo_hi, as the renderer fills them),
+  /// pixels whose cells all lie in the sector's leading empty bins get 0 without their cells
+  /// being read, and so do the pixels whose one cell is their nearest where that cell lies
+  /// outside its beam's echo extent.
   void gather(SonarFrame& f, int sector) const;
   /// (gather() with or without the ranges.)
   template <bool kRanges>
