@@ -287,7 +287,7 @@ void FanRemap::gather(SonarFrame& f, int sector) const {
   if (f.width != width_ || f.height != height_ || f.bins != bins_)
     throw Error("fan remap: the frame was sized for another sonar config");
   if (!f.with_ranges) return gather<false>(f, sector);
-  if (f.fan_range.size() != size_t(width_) * size_t(height_) || f.polar_range.size() != f.polar.size())
+  if (!f.rangeMapsSized())
     throw Error("fan remap: the frame asks for its range maps but their arrays were not sized for them");
   gather<true>(f, sector);
 }

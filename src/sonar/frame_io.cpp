@@ -106,8 +106,7 @@ long countInstancePixels(const SonarFrame& f, uint16_t id) {
 }
 
 void writeFrameFiles(const SonarFrame& f, StagedOutput& out, const PngOptions& png) {
-  if (!f.ranges_formed || f.fan_range.size() != size_t(f.width) * size_t(f.height) ||
-      f.polar_range.size() != f.polar.size())
+  if (!f.ranges_formed || !f.rangeMapsSized())
     throw Error("frame files: the frame was rendered without its range maps (SonarFrame::with_ranges)");
   writePng(out.path("fan.png"), fanImage(f), png);
   writePng(out.path("polar.png"), polarImage(f), png);

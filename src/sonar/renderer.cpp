@@ -832,7 +832,7 @@ void SonarRenderer::render(const Isometry3& X_MS, uint64_t seed, uint64_t frame_
   if (!f.with_ranges) {
     f.polar_range.clear();
     f.fan_range.clear();
-  } else if (!f.ranges_formed || f.polar_range.size() != f.polar.size() || f.fan_range.size() != f.fan.size()) {
+  } else if (!f.ranges_formed || !f.rangeMapsSized()) {
     f.polar_range.assign(f.polar.size(), 0.0f);
     f.fan_range.assign(f.fan.size(), 0.0f);
   }

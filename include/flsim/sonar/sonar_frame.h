@@ -69,6 +69,8 @@ struct SonarFrame {
   bool ranges_formed{false};
 
   void resize(int n_beams, int n_bins, int w, int h);
+  /// Whether the range maps are sized for this frame's polar and fan arrays.
+  bool rangeMapsSized() const { return polar_range.size() == polar.size() && fan_range.size() == fan.size(); }
   size_t polarIndex(int beam, int bin) const { return size_t(beam) * size_t(bins) + size_t(bin); }
 };
 
