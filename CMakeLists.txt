@@ -12,7 +12,6 @@ endif()
 option(FLSIM_WERROR "Treat warnings as errors" OFF)
 option(FLSIM_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
 option(FLSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(FLSIM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 # The per-bin loops of image formation vectorise well; flsim is built on the machine that runs it.
 option(FLSIM_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
 include(CheckCXXCompilerFlag)

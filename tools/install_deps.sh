@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libembree-dev libassimp-dev libeigen3-dev libopencv-dev libtbb-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev
   clang libclang-rt-14-dev
 )
 

@@ -31,10 +31,13 @@ void addValidateProjectionCommand(CLI::App& app) {
   cmd->add_option("--max-px", a->max_px, "tolerance on the largest error [px]");
   cmd->add_option("--ranges", a->options.ranges, "targets along range")->check(CLI::Range(1, 100));
   cmd->add_option("--azimuths", a->options.azimuths, "targets across the fan")->check(CLI::Range(1, 100));
+  cmd->add_option("--target-radius-m", a->options.sphere_radius_m, "radius of the spherical targets [m]");
   cmd->callback([a] {
     for (const auto& [flag, px] : {std::pair{"--max-median-px", a->max_median_px}, std::pair{"--max-px", a->max_px}})
       require(std::isfinite(px) && px > 0.0,
               std::string(flag) + ": must be a number of pixels > 0, got " + formatNumber(px));
+    require(std::isfinite(a->options.sphere_radius_m) && a->options.sphere_radius_m > 0.0,
+            "--target-radius-m: must be a number of metres > 0, got " + formatNumber(a->options.sphere_radius_m));
     if (!a->json.empty()) checkDestination(a->json, "--json");
     const SonarConfig config = a->sonar.empty() ? SonarConfig{} : loadSonarConfig(a->sonar);
     const ProjectionValidation r = validateProjection(config, a->options);
@@ -44,13 +47,17 @@ void addValidateProjectionCommand(CLI::App& app) {
     for (const auto& t : r.targets) {
       std::printf("%8.3f %8.2f %9.2f %9.2f %9.2f %9.2f %7.3f %6ld\n", t.range_m, radToDeg(t.azimuth_rad),
                   t.expected_px.x(), t.expected_px.y(), t.measured_px.x(), t.measured_px.y(), t.error_px, t.pixels);
-      targets.push_back({{"range_m", t.range_m},
-                         {"azimuth_rad", t.azimuth_rad},
-                         {"expected_px", {t.expected_px.x(), t.expected_px.y()}},
-                         {"measured_px", {t.measured_px.x(), t.measured_px.y()}},
-                         {"error_px", t.pixels ? t.error_px : -1.0},
-                         {"pixels", t.pixels}});
+      // A target not seen has no measured pixel and no error: null, not a made-up number.
+      const bool seen = t.pixels > 0;
+      targets.push_back(
+          {{"range_m", t.range_m},
+           {"azimuth_rad", t.azimuth_rad},
+           {"expected_px", {t.expected_px.x(), t.expected_px.y()}},
+           {"measured_px", seen ? nlohmann::json{t.measured_px.x(), t.measured_px.y()} : nlohmann::json()},
+           {"error_px", seen ? nlohmann::json(t.error_px) : nlohmann::json()},
+           {"pixels", t.pixels}});
     }
+    const bool seen = r.missed < long(r.targets.size());
     const bool pass = r.missed == 0 && r.median_error_px <= a->max_median_px && r.max_error_px <= a->max_px;
     std::printf("targets %zu  missed %ld  median %.3f px  max %.3f px  -> %s (tolerance median %.2f, max %.2f)\n",
                 r.targets.size(), r.missed, r.median_error_px, r.max_error_px, pass ? "PASS" : "FAIL", a->max_median_px,
@@ -60,13 +67,16 @@ void addValidateProjectionCommand(CLI::App& app) {
                                 {"summary",
                                  {{"count", r.targets.size()},
                                   {"missed", r.missed},
-                                  {"median_error_px", r.median_error_px},
-                                  {"max_error_px", r.max_error_px},
+                                  {"median_error_px", seen ? nlohmann::json(r.median_error_px) : nlohmann::json()},
+                                  {"max_error_px", seen ? nlohmann::json(r.max_error_px) : nlohmann::json()},
                                   {"tolerance_median_px", a->max_median_px},
                                   {"tolerance_max_px", a->max_px},
                                   {"pass", pass}}}};
       writeFileAtomic(a->json, j.dump(2) + "\n");
     }
+    if (r.missed > 0)
+      throw Error("validate-projection: " + std::to_string(r.missed) + " of " + std::to_string(r.targets.size()) +
+                  " targets gave no echo");
     if (!pass) throw Error("validate-projection: errors above tolerance");
   });
 }

@@ -115,11 +115,15 @@ SceneDescription parseSceneDescription(const YAML::Node& root, const std::string
     require(w.sound_speed_mps >= 1300.0 && w.sound_speed_mps <= 1700.0,
             m.where("sound_speed_mps") + ": must be in [1300, 1700], got " + formatNumber(w.sound_speed_mps));
     require(!w.absorption_db_per_m || (*w.absorption_db_per_m >= 0.0 && *w.absorption_db_per_m < 10.0),
-            m.where("absorption_db_per_m") + ": must be in [0, 10)");
+            m.where("absorption_db_per_m") + ": must be in [0, 10) dB/m, got " +
+                formatNumber(w.absorption_db_per_m ? *w.absorption_db_per_m : 0.0));
     require(w.temperature_c > -3.0 && w.temperature_c < 40.0,
             m.where("temperature_c") + ": must be in (-3, 40), got " + formatNumber(w.temperature_c));
     require(w.salinity_ppt >= 0.0 && w.salinity_ppt < 50.0,
             m.where("salinity_ppt") + ": must be in [0, 50), got " + formatNumber(w.salinity_ppt));
+    // Seawater lies within pH 7.5-8.5; the boric acid term is exp((pH - 8) / 0.56), so a slip
+    // such as 80 would silently black out the image.
+    require(w.ph >= 6.0 && w.ph <= 9.0, m.where("ph") + ": must be in [6, 9], got " + formatNumber(w.ph));
   }
 
   if (top.has("materials")) {

@@ -31,7 +31,6 @@ nlohmann::json sonarConfigJson(const SonarConfig& c) {
                       {"subbeam_rays", c.subbeam_rays},
                       {"bearing_spacing", c.bearing_spacing == BearingSpacing::kUniform ? "uniform" : "sine"},
                       {"range_resolution_m", c.range_resolution_m},
-                      {"range_bins", c.numRangeBins()},
                       {"frequency_hz", c.frequency_hz},
                       {"mount",
                        {{"x_m", c.mount_offset_m.x()},
@@ -138,11 +137,14 @@ nlohmann::json frameJson(const Scene& scene, const SonarRenderer& renderer, cons
           {"sonar_pose", poseJson(X_MS)},
           {"seed", seed},
           {"sonar_config", sonarConfigJson(renderer.config())},
+          {"range_bins", renderer.config().numRangeBins()},
           {"absorption_db_per_m", renderer.absorptionDbPerM()},
+          {"sound_speed_mps", scene.description.water.sound_speed_mps},
           {"bearings_rad", bearings},
           {"polar_layout",
            "npy arrays are [beam][bin], beams in ascending bearing (starboard first), bin k centred "
-           "on (k + 0.5) * range_resolution_m; polar.png shows far range at the top and port on the left"},
+           "on (k + 0.5) * range_resolution_m, a two-way travel time of 2 (k + 0.5) range_resolution_m / "
+           "sound_speed_mps; polar.png shows far range at the top and port on the left"},
           {"instance_ids", "0 no echo, 1 seabed, 2 + j asset j (scene order)"},
           {"assets", assets}};
 }

@@ -2,14 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "flsim/scene/ray_scene.h"
 #include "flsim/sonar/frame_io.h"
 #include "flsim/sonar/renderer.h"
+#include "flsim/util/error.h"
 
 namespace flsim {
 
 ProjectionValidation validateProjection(const SonarConfig& base, const ProjectionValidationOptions& opt) {
+  require(std::isfinite(opt.sphere_radius_m) && opt.sphere_radius_m > 0.0,
+          "validate-projection: the target radius must be > 0 m, got " + formatNumber(opt.sphere_radius_m));
   SonarConfig config = base;
   config.imaging.speckle = SpeckleModel::kOff;
   config.imaging.noise = false;
@@ -61,16 +65,22 @@ ProjectionValidation validateProjection(const SonarConfig& base, const Projectio
         t.measured_px = Vector2(su / sw, sv / sw);
         t.error_px = (t.measured_px - t.expected_px).norm();
       } else {
-        t.error_px = std::numeric_limits<double>::infinity();
+        t.measured_px = Vector2::Constant(std::numeric_limits<double>::quiet_NaN());
+        t.error_px = std::numeric_limits<double>::quiet_NaN();
         ++result.missed;
       }
       result.targets.push_back(t);
     }
   }
+  // Over the targets that were seen: a missed one has no error to rank (it fails the check
+  // through `missed`).
   std::vector<double> errors;
-  for (const auto& t : result.targets) errors.push_back(t.error_px);
+  for (const auto& t : result.targets)
+    if (t.pixels > 0) errors.push_back(t.error_px);
   std::sort(errors.begin(), errors.end());
-  if (!errors.empty()) {
+  if (errors.empty()) {
+    result.median_error_px = result.max_error_px = std::numeric_limits<double>::quiet_NaN();
+  } else {
     const size_t n = errors.size();
     result.median_error_px = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
     result.max_error_px = errors.back();

@@ -228,6 +228,9 @@ TEST_F(Cli, GoodRenderWritesEverything) {
   ASSERT_TRUE(j["sonar_config"].is_object());
   EXPECT_DOUBLE_EQ(j["sonar_config"]["max_range_m"].get<double>(), 20.0);
   EXPECT_EQ(j["sonar_config"]["num_beams"].get<int>(), 512);
+  EXPECT_EQ(j["range_bins"].get<int>(), 512);
+  EXPECT_DOUBLE_EQ(j["sound_speed_mps"].get<double>(), 1500.0);  // plant.yaml's water
+  EXPECT_GT(j["absorption_db_per_m"].get<double>(), 0.0);
 
   const auto& assets = j["assets"];
   ASSERT_TRUE(assets.is_array());
@@ -259,6 +262,27 @@ TEST_F(Cli, GoodRenderWritesEverything) {
   // The far assets (~100 m away) are out of a 20 m sonar's view.
   EXPECT_EQ(assets[2]["visible_pixels"].get<long>(), 0);
   EXPECT_EQ(assets[3]["visible_pixels"].get<long>(), 0);
+}
+
+// frame.json's sonar_config is a sonar file: given back as --sonar (JSON is YAML), it renders
+// the same frame, for a sonar other than the default too.
+TEST_F(Cli, FrameJsonSonarConfigRendersTheSameFrame) {
+  const fs::path first = dir_ / "first", second = dir_ / "second";
+  const std::string sonar = write("sonar.yaml",
+                                  "num_beams: 256\nmax_range_m: 15\nbearing_spacing: sine\n"
+                                  "imaging: {speckle: rayleigh, gamma: 0.8}\n");
+  RunResult r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", first, " --sonar " + quote(sonar)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(readFile(first / "frame.json"));
+  const std::string again = write("again.json", j["sonar_config"].dump(2));
+  r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", second, " --sonar " + quote(again)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json k = nlohmann::json::parse(readFile(second / "frame.json"));
+  EXPECT_EQ(k["sonar_config"], j["sonar_config"]);
+  EXPECT_EQ(k["range_bins"].get<int>(), 512);  // 15 m in bins of 15/512 m (the resolution follows the range)
+  EXPECT_DOUBLE_EQ(k["sonar_config"]["range_resolution_m"].get<double>(), 15.0 / 512.0);
+  for (const char* f : {"fan.png", "polar.png", "fan_instances.png", "polar_intensity.npy"})
+    EXPECT_EQ(readFile(second / f), readFile(first / f)) << f;
 }
 
 // The files hold what the README says: images of the stated sizes and depths, float32 and
@@ -355,6 +379,29 @@ TEST_F(Cli, ValidateProjectionReportsEveryTarget) {
   EXPECT_LE(s["median_error_px"].get<double>(), 0.5);
   EXPECT_LE(s["max_error_px"].get<double>(), 1.5);
   EXPECT_TRUE(s["pass"].get<bool>());
+}
+
+// A target that gives no echo fails validate-projection with one line; its report holds no
+// made-up error for it (null), and the summary counts it.
+TEST_F(Cli, ValidateProjectionFailsOnATargetWithoutEcho) {
+  const fs::path json = dir_ / "validation.json";
+  const RunResult r =
+      flsim("validate-projection --ranges 1 --azimuths 2 --target-radius-m 0.0001 --json " + quote(json.string()));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.err, "flsim: error: validate-projection: 2 of 2 targets gave no echo\n");
+  const nlohmann::json j = nlohmann::json::parse(readFile(json));
+  ASSERT_EQ(j["targets"].size(), 2u);
+  for (const auto& t : j["targets"]) {
+    EXPECT_TRUE(t["error_px"].is_null());
+    EXPECT_TRUE(t["measured_px"].is_null());
+    EXPECT_EQ(t["pixels"].get<long>(), 0);
+  }
+  EXPECT_EQ(j["summary"]["missed"].get<int>(), 2);
+  EXPECT_TRUE(j["summary"]["median_error_px"].is_null());
+  EXPECT_TRUE(j["summary"]["max_error_px"].is_null());
+  EXPECT_FALSE(j["summary"]["pass"].get<bool>());
+  const RunResult bad = flsim("validate-projection --target-radius-m 0");
+  expectOneLineError(bad, {"--target-radius-m", "0"}, dir_ / "none");
 }
 
 // Above its tolerance validate-projection fails with one line, and its report says why.

@@ -2,8 +2,14 @@
 #include "flsim/scene/mesh.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "flsim/geometry/pose.h"
@@ -59,6 +65,78 @@ TEST_P(MeshFormats, BoxFixtureHasTwelveTrianglesAndKnownBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, MeshFormats, ::testing::Values("obj", "stl", "ply", "gltf", "dae"));
+
+// A node's transform is applied: the Collada box under a node turned 90 deg about z and moved
+// by (3, 4, 5) lands there.
+TEST(LoadMesh, NodeTransformsAreApplied) {
+  std::ifstream in(fixture("box.dae"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string dae = text.str();
+  const std::string identity = "<matrix sid=\"transform\">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>";
+  const size_t at = dae.find(identity);
+  ASSERT_NE(at, std::string::npos);
+  dae.replace(at, identity.size(), "<matrix sid=\"transform\">0 -1 0 3 1 0 0 4 0 0 1 5 0 0 0 1</matrix>");
+  const std::string path = ::testing::TempDir() + "/flsim_moved_box_" + std::to_string(::getpid()) + ".dae";
+  std::ofstream(path) << dae;
+  const TriangleMesh m = loadMesh(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  // x' = -y + 3, y' = x + 4, z' = z + 5 of the box [-1, 1] x [-0.5, 0.5] x [0, 2].
+  expectVecNear(m.min(), Eigen::Vector3f(2.5f, 3.0f, 5.0f), 1e-5);
+  expectVecNear(m.max(), Eigen::Vector3f(3.5f, 5.0f, 7.0f), 1e-5);
+}
+
+// The fraction of `m`'s vertices (x, y, z) whose turn by 180 deg about z, (-x, -y, z), is also
+// one of its vertices (within 0.1 mm).
+double halfTurnSymmetry(const TriangleMesh& m) {
+  const auto cell = [](float x) { return long(std::lround(double(x) * 1e4)); };
+  std::set<std::array<long, 3>> at;
+  for (const auto& v : m.vertices) at.insert({cell(v.x()), cell(v.y()), cell(v.z())});
+  long found = 0;
+  for (const auto& v : m.vertices) {
+    const std::array<long, 3> c = {cell(-v.x()), cell(-v.y()), cell(v.z())};
+    bool hit = false;
+    for (long dx = -1; dx <= 1 && !hit; ++dx)
+      for (long dy = -1; dy <= 1 && !hit; ++dy)
+        for (long dz = -1; dz <= 1 && !hit; ++dz) hit = at.count({c[0] + dx, c[1] + dy, c[2] + dz}) > 0;
+    found += hit;
+  }
+  return m.vertices.empty() ? 0.0 : double(found) / double(m.vertices.size());
+}
+
+// The bundled assets as assets/README.md describes them: 2-8 m across, resting on z = 0 with a
+// centred footprint, real detail (hundreds of triangles and more), x the long axis; the
+// manifold and the protection cover symmetric under a half turn, the wellhead and the PLET not.
+struct BundledAsset {
+  const char* name;
+  bool symmetric;
+};
+class BundledAssets : public ::testing::TestWithParam<BundledAsset> {};
+
+TEST_P(BundledAssets, SizeDetailAndSymmetryAsDocumented) {
+  const BundledAsset a = GetParam();
+  const TriangleMesh m = loadMesh(std::string(FLSIM_SOURCE_DIR) + "/assets/" + a.name + ".obj");
+  const Eigen::Vector3f lo = m.min(), hi = m.max(), extent = hi - lo;
+  EXPECT_GE(extent.maxCoeff(), 2.0f);
+  EXPECT_LE(extent.maxCoeff(), 8.0f);
+  EXPECT_GE(extent.x(), extent.y());
+  EXPECT_NEAR(lo.z(), 0.0f, 1e-6);
+  EXPECT_NEAR(lo.x() + hi.x(), 0.0f, 1e-5);
+  EXPECT_NEAR(lo.y() + hi.y(), 0.0f, 1e-5);
+  EXPECT_GE(m.triangles.size(), 300u);
+  EXPECT_LE(m.triangles.size(), 20000u);
+  const double symmetry = halfTurnSymmetry(m);
+  if (a.symmetric)
+    EXPECT_EQ(symmetry, 1.0);
+  else
+    EXPECT_LT(symmetry, 0.9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Assets, BundledAssets,
+                         ::testing::Values(BundledAsset{"manifold", true}, BundledAsset{"protection_cover", true},
+                                           BundledAsset{"wellhead", false}, BundledAsset{"plet", false}),
+                         [](const ::testing::TestParamInfo<BundledAsset>& i) { return std::string(i.param.name); });
 
 TEST(LoadMesh, YUpRotatesOntoZUp) {
   const TriangleMesh z = loadMesh(fixture("box.obj"), "z");

@@ -246,6 +246,39 @@ TEST_F(BadScene, SoundSpeedOutOfRange) {
   EXPECT_TRUE(contains(msg, "340")) << msg;
 }
 
+TEST_F(BadScene, PhOutOfRange) {
+  const std::string msg = errorOf("water: {ph: 80}\n");
+  EXPECT_TRUE(contains(msg, "water.ph")) << msg;
+  EXPECT_TRUE(contains(msg, "80")) << msg;
+}
+
+TEST_F(BadScene, AbsorptionOutOfRangeNamesTheValue) {
+  const std::string msg = errorOf("water: {absorption_db_per_m: 12.5}\n");
+  EXPECT_TRUE(contains(msg, "water.absorption_db_per_m")) << msg;
+  EXPECT_TRUE(contains(msg, "12.5")) << msg;
+}
+
+// Roll and pitch, in the map form and as the last two of six list entries, in degrees.
+TEST_F(BadScene, RollAndPitchInBothPoseForms) {
+  const Scene s =
+      loadScene(write("assets:\n"
+                      "  - {name: a, mesh: " +
+                      kBoxMesh +
+                      ", pose: {x: 1, y: 2, yaw_deg: 30, roll_deg: 5, pitch_deg: -7}}\n"
+                      "  - {name: b, mesh: " +
+                      kBoxMesh + ", pose: [1, 2, -4, 30, 5, -7]}\n"));
+  ASSERT_EQ(s.assets.size(), 2u);
+  for (const auto& a : s.assets) {
+    EXPECT_NEAR(a.spec.pose.yaw, degToRad(30.0), 1e-12) << a.spec.name;
+    EXPECT_NEAR(a.spec.pose.roll, degToRad(5.0), 1e-12) << a.spec.name;
+    EXPECT_NEAR(a.spec.pose.pitch, degToRad(-7.0), 1e-12) << a.spec.name;
+  }
+  // The asset's placed mesh is tilted: its pose rotates the asset's up axis away from z by the
+  // combined roll and pitch, cos(tilt) = cos(roll) cos(pitch) for a ZYX rotation.
+  const Eigen::Vector3d up = s.assets[1].pose().linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(up.z(), std::cos(degToRad(5.0)) * std::cos(degToRad(-7.0)), 1e-9);
+}
+
 TEST(WaterSpec, AbsorptionAt720kHz) {
   WaterSpec w;  // 10 deg C, 35 ppt, pH 8
   ASSERT_DOUBLE_EQ(w.temperature_c, 10.0);

@@ -13,13 +13,15 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <numeric>
+#include <utility>
 
 #include "flsim/sonar/frame_io.h"
 #include "flsim/sonar/validate_projection.h"
 #include "flsim/util/error.h"
-#include "flsim/util/staged_output.h"
 #include "flsim/util/fast_math.h"
+#include "flsim/util/staged_output.h"
 
 namespace flsim {
 namespace {
@@ -93,7 +95,7 @@ TEST(FastMath, ExponentialVariatesHaveUnitMeanAndVariance) {
 }
 
 TEST(Renderer, AssetAppearsWhereTheProjectionPutsIt) {
-  // The renderer and the projection model agree on thin poles across the whole fan.
+  // The renderer and the projection model agree on small spheres across the whole fan.
   ProjectionValidationOptions opt;
   opt.ranges = 4;
   opt.azimuths = 5;
@@ -101,6 +103,26 @@ TEST(Renderer, AssetAppearsWhereTheProjectionPutsIt) {
   EXPECT_EQ(v.missed, 0);
   EXPECT_LE(v.median_error_px, 0.5);
   EXPECT_LE(v.max_error_px, 1.5);
+}
+
+// A target too small for any ray is reported missed, without an error of its own, and the
+// summary ranks only the targets seen.
+TEST(Renderer, AProjectionTargetNoRayHitsIsMissed) {
+  ProjectionValidationOptions opt;
+  opt.ranges = 1;
+  opt.azimuths = 2;
+  opt.sphere_radius_m = 1e-4;  // 0.2 mm across, between rays 5 mm apart
+  const ProjectionValidation v = validateProjection(SonarConfig{}, opt);
+  ASSERT_EQ(v.targets.size(), 2u);
+  EXPECT_EQ(v.missed, 2);
+  for (const auto& t : v.targets) {
+    EXPECT_EQ(t.pixels, 0);
+    EXPECT_TRUE(std::isnan(t.error_px));
+  }
+  EXPECT_TRUE(std::isnan(v.median_error_px));
+  EXPECT_TRUE(std::isnan(v.max_error_px));
+  opt.sphere_radius_m = 0.0;
+  EXPECT_THROW(validateProjection(SonarConfig{}, opt), Error);
 }
 
 // Also with sub-beam rays whose packets start mid sub-beam (10 x 3), and with a rolled mount: the
@@ -342,8 +364,8 @@ TEST(Renderer, TheRangeMapsAreFormedOnRequest) {
     ASSERT_GE(range, c.min_range_m) << p;
     ASSERT_LT(range, c.max_range_m) << p;
     // Likewise in a pixel (whose own extent is < 0.1 m).
-    const Spherical at = pixelToPolar(r.projection(), Vector2(double(p % size_t(full.width)) + 0.5,
-                                                                double(p / size_t(full.width)) + 0.5));
+    const Spherical at = pixelToPolar(
+        r.projection(), Vector2(double(p % size_t(full.width)) + 0.5, double(p / size_t(full.width)) + 0.5));
     ASSERT_NEAR(range, at.range, c.imaging.max_footprint_m + 0.1) << p;
     asset_pixels += full.fan_instance[p] >= assetInstance(0);
   }
@@ -614,10 +636,13 @@ TEST(Renderer, SpeckleIsTiedToTheScatterer) {
   EXPECT_NE(a.polar, b.polar) << "per-frame speckle changes every frame";
 }
 
-TEST(Renderer, ExponentialSpeckleHasUnitContrast) {
+// Speckle / mean intensity over a homogeneous band of seabed (13-15 m, beams 100-399), from a
+// frame with speckle and the same frame without: {mean, std / mean}.
+std::pair<double, double> speckleStatistics(SpeckleModel model) {
   const Scene scene = testScene(false);
   const RayScene rays(scene);
   SonarConfig c;
+  c.imaging.speckle = model;
   c.imaging.noise = false;
   c.imaging.azimuth_leakage = false;  // leakage averages neighbouring beams
   c.imaging.tvg = false;
@@ -627,7 +652,6 @@ TEST(Renderer, ExponentialSpeckleHasUnitContrast) {
   c.imaging.speckle = SpeckleModel::kOff;
   const SonarRenderer rp(rays, c, scene.description.water, kDepth);
   rp.render(sonarPose(c), 9, 0, plain);
-  // Speckle / mean intensity over a homogeneous band of seabed: exponential -> std/mean = 1.
   double s = 0.0, s2 = 0.0;
   long n = 0;
   for (int b = 100; b < 400; ++b)
@@ -637,10 +661,106 @@ TEST(Renderer, ExponentialSpeckleHasUnitContrast) {
       const double x = f.polar[f.polarIndex(b, k)] / p;
       s += x, s2 += x * x, ++n;
     }
-  ASSERT_GT(n, 1000);
-  const double mean = s / n, contrast = std::sqrt(s2 / n - mean * mean) / mean;
+  EXPECT_GT(n, 1000);
+  const double mean = s / n;
+  return {mean, std::sqrt(s2 / n - mean * mean) / mean};
+}
+
+TEST(Renderer, ExponentialSpeckleHasUnitContrast) {
+  const auto [mean, contrast] = speckleStatistics(SpeckleModel::kExponential);
   EXPECT_NEAR(mean, 1.0, 0.05);
   EXPECT_NEAR(contrast, 1.0, 0.1);
+}
+
+// Unit-mean Rayleigh: std / mean = sqrt(4 / pi - 1) = 0.523.
+TEST(Renderer, RayleighSpeckleHasRayleighContrast) {
+  const auto [mean, contrast] = speckleStatistics(SpeckleModel::kRayleigh);
+  EXPECT_NEAR(mean, 1.0, 0.05);
+  EXPECT_NEAR(contrast, std::sqrt(4.0 / kPi - 1.0), 0.05);
+}
+
+// The seabed's mean intensity in band [r0, r1] over that in [r2, r3], of the frame with the
+// imaging option `set` applies and of the one without it: each switch's effect on how the
+// seabed's echo varies with range, divided by the same without it (so what does not change,
+// the other stages, cancels).
+double effectOnRangeFall(const std::function<void(SonarImaging&)>& set, double r0, double r1, double r2, double r3) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  double ratio[2];
+  for (int with = 0; with < 2; ++with) {
+    SonarConfig c = quietConfig();
+    c.imaging.azimuth_leakage = false;
+    if (with) set(c.imaging);
+    const SonarRenderer r(rays, c, scene.description.water, kDepth);
+    SonarFrame f;
+    r.render(sonarPose(c), 1, 0, f);
+    const double res = c.range_resolution_m;
+    ratio[with] = meanSeabedIntensity(f, r0, r1, res) / meanSeabedIntensity(f, r2, r3, res);
+  }
+  return ratio[1] / ratio[0];
+}
+
+// The sonar is 3 m above a flat seabed: a ray meets it at range R at cos i = 3 / R, so without
+// the incidence term the near seabed loses R_far / R_near against the far.
+TEST(Renderer, WithoutIncidenceTheSeabedLosesItsCosine) {
+  const double effect = effectOnRangeFall([](SonarImaging& g) { g.incidence = false; }, 10.5, 11.0, 18.5, 19.0);
+  EXPECT_NEAR(effect, 10.75 / 18.75, 0.03 * 10.75 / 18.75);
+}
+
+// Without two-way spreading and absorption, the near seabed loses (R_far / R_near)^2 times
+// 10^(2 alpha (R_far - R_near) / 10) against the far.
+TEST(Renderer, WithoutSpreadingLossTheSeabedLosesItsRangeFall) {
+  const Scene scene = testScene(false);
+  const double alpha = scene.description.water.absorptionDbPerM(SonarConfig{}.frequency_hz, kDepth);
+  const double expected = 1.0 / (std::pow(18.75 / 10.75, 2.0) * std::pow(10.0, 2.0 * alpha * (18.75 - 10.75) / 10.0));
+  const double effect = effectOnRangeFall([](SonarImaging& g) { g.spreading_loss = false; }, 10.5, 11.0, 18.5, 19.0);
+  EXPECT_NEAR(effect, expected, 0.04 * expected);
+}
+
+// With a 10 deg tilt the seabed at 17.3 m lies on the boresight and at 9.5 m 8.4 deg below it,
+// near the aperture's lower edge (10 deg), where the two-way pattern is sinc^4 (one-way -3 dB at
+// the edge): without it the near seabed gains the inverse of that against the far.
+TEST(Renderer, WithoutTheElevationPatternTheApertureEdgeBrightens) {
+  const double tilt = degToRad(10.0), half = degToRad(10.0);
+  const auto twoWay = [&](double R) {
+    const double phi = tilt - std::asin(3.0 / R);
+    const double x = kPi * 0.44295 * phi / half;  // sinc^2(0.44295) = 1/2: -3 dB at the edge
+    return std::pow(std::sin(x) / x, 4.0);
+  };
+  const double expected = twoWay(17.3) / twoWay(9.5);
+  const double effect = effectOnRangeFall([](SonarImaging& g) { g.elevation_pattern = false; }, 9.3, 9.7, 17.1, 17.5);
+  EXPECT_GT(expected, 2.0);
+  EXPECT_NEAR(effect, expected, 0.08 * expected);
+}
+
+// Receiver noise is exponential intensity of mean noise_db: in the empty water before the seabed
+// (nearer than the aperture's lower edge meets it, 8.8 m), with TVG off, the frame holds just
+// that; without noise, nothing.
+TEST(Renderer, ReceiverNoiseHasItsMeanInTheEmptyWater) {
+  const Scene scene = testScene(false);
+  const RayScene rays(scene);
+  SonarConfig c = quietConfig();
+  c.imaging.azimuth_leakage = false;
+  c.imaging.tvg = false;
+  for (const bool noise : {true, false}) {
+    c.imaging.noise = noise;
+    const SonarRenderer r(rays, c, scene.description.water, kDepth);
+    SonarFrame f;
+    r.render(sonarPose(c), 1, 3, f);
+    double sum = 0.0, largest = 0.0;
+    long n = 0, echoes = 0;
+    for (int b = 0; b < f.beams; ++b)
+      for (int k = int(1.0 / c.range_resolution_m); k < int(6.0 / c.range_resolution_m); ++k) {
+        const double p = f.polar[f.polarIndex(b, k)];
+        sum += p, largest = std::max(largest, p), ++n;
+        echoes += f.polar_instance[f.polarIndex(b, k)] != kNoEcho;
+      }
+    EXPECT_EQ(echoes, 0);
+    if (noise)
+      EXPECT_NEAR(sum / n, std::pow(10.0, c.imaging.noise_db / 10.0), 0.02 * std::pow(10.0, c.imaging.noise_db / 10.0));
+    else
+      EXPECT_EQ(largest, 0.0);
+  }
 }
 
 TEST(Renderer, FootprintSpreadingRemovesRangeStripes) {
@@ -814,7 +934,7 @@ bool line(const void* p) {
 
 TEST(SonarFrame, EveryArrayStartsOnACacheLine) {
   SonarFrame f;
-  f.resize(37, 101, 63, 29);  // sizes that are no multiple of a line
+  f.resize(37, 101, 63, 29);                   // sizes that are no multiple of a line
   f.polar_range.assign(f.polar.size(), 0.0f);  // (as a render with_ranges sizes them)
   f.fan_range.assign(f.fan.size(), 0.0f);
   const SonarFrame copy = f;

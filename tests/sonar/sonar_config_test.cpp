@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "flsim/sonar/frame_io.h"
 #include "flsim/sonar/sonar_config_yaml.h"
 #include "flsim/util/error.h"
 
@@ -69,7 +70,9 @@ TEST(SonarConfig, ImpossibleValuesNameTheField) {
       {"nan max range", [nan](SonarConfig& c) { c.max_range_m = nan; }, {"sonar.max_range_m", "nan"}},
       {"negative max range", [](SonarConfig& c) { c.max_range_m = -5.0; }, {"sonar.max_range_m", "-5"}},
       {"negative min range", [](SonarConfig& c) { c.min_range_m = -0.5; }, {"sonar.min_range_m", "-0.5", ">= 0"}},
-      {"fov above 180", [](SonarConfig& c) { c.horizontal_fov_rad = degToRad(200.0); }, {"sonar.horizontal_fov_deg", "200"}},
+      {"fov above 180",
+       [](SonarConfig& c) { c.horizontal_fov_rad = degToRad(200.0); },
+       {"sonar.horizontal_fov_deg", "200"}},
       {"negative range resolution",
        [](SonarConfig& c) { c.range_resolution_m = -0.01; },
        {"sonar.range_resolution_m", "-0.01"}},
@@ -230,6 +233,8 @@ TEST(ParseSonarConfig, ReadsKeysOverDefaults) {
 TEST(ParseSonarConfig, GeminiFileEqualsDefaults) {
   const SonarConfig c = loadSonarConfig(std::string(FLSIM_SOURCE_DIR) + "/scenes/gemini720i.yaml");
   const SonarConfig d;
+  // Every field, the imaging block's too, as frame files record them.
+  EXPECT_EQ(sonarConfigJson(c).dump(2), sonarConfigJson(d).dump(2));
   EXPECT_DOUBLE_EQ(c.max_range_m, d.max_range_m);
   EXPECT_DOUBLE_EQ(c.min_range_m, d.min_range_m);
   EXPECT_NEAR(c.horizontal_fov_rad, d.horizontal_fov_rad, 1e-12);

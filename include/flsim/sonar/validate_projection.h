@@ -17,25 +17,25 @@ struct ProjectionTarget {
   double range_m{0.0};
   double azimuth_rad{0.0};
   Vector2 expected_px{0.0, 0.0};
-  Vector2 measured_px{0.0, 0.0};
-  double error_px{0.0};
-  long pixels{0};  // fan pixels whose strongest return is the target (0 = not seen: a failure)
+  Vector2 measured_px{0.0, 0.0};  // NaN if not seen
+  double error_px{0.0};           // NaN if not seen
+  long pixels{0};                 // fan pixels whose strongest return is the target (0 = not seen: a failure)
 };
 
 struct ProjectionValidation {
   std::vector<ProjectionTarget> targets;
-  double median_error_px{0.0};
-  double max_error_px{0.0};
-  long missed{0};
+  double median_error_px{0.0};  // over the targets seen (NaN if none was)
+  double max_error_px{0.0};     // likewise
+  long missed{0};               // targets not seen
 };
 
 struct ProjectionValidationOptions {
-  int ranges{8};    // targets along range, from min_range + 1 m to 0.95 max_range
-  int azimuths{9};  // targets across +-0.95 FoV/2
-  double sphere_radius_m{0.02};
-  int elevation_rays{256};  // elevation oversampling so a small sphere is always hit
-  int subbeam_rays{8};      // azimuth oversampling, likewise
-  double window_px{10.0};   // centroid window radius around the expected pixel
+  int ranges{8};                 // targets along range, from min_range + 1 m to 0.95 max_range
+  int azimuths{9};               // targets across +-0.95 FoV/2
+  double sphere_radius_m{0.02};  // > 0
+  int elevation_rays{256};       // elevation oversampling so a small sphere is always hit
+  int subbeam_rays{8};           // azimuth oversampling, likewise
+  double window_px{10.0};        // centroid window radius around the expected pixel
 };
 
 /// Runs the check for `config` (speckle and noise are switched off: they would move the
