@@ -14,7 +14,7 @@ image: {width_px: 440, height_px: 512}
 # Image formation (README, "Model"): each stage's switch and parameters.
 imaging:
   incidence: true              # echo x incidence term (Lambertian + the material's specular lobe)
-  elevation_pattern: true      # two-way sinc^2 across the vertical aperture
+  elevation_pattern: true      # the aperture's sinc^2 (-3 dB at its edge), on transmit and receive
   spreading_loss: true         # 1/R^2 and absorption
   tvg: true                    # time-varied gain: R^n and absorption undone
   tvg_spreading_exponent: 3

@@ -48,7 +48,7 @@ void addValidateProjectionCommand(CLI::App& app) {
       std::printf("%8.3f %8.2f %9.2f %9.2f %9.2f %9.2f %7.3f %6ld\n", t.range_m, radToDeg(t.azimuth_rad),
                   t.expected_px.x(), t.expected_px.y(), t.measured_px.x(), t.measured_px.y(), t.error_px, t.pixels);
       // A target not seen has no measured pixel and no error: null, not a made-up number.
-      const bool seen = t.pixels > 0;
+      const bool seen = t.seen();
       targets.push_back(
           {{"range_m", t.range_m},
            {"azimuth_rad", t.azimuth_rad},
@@ -76,7 +76,7 @@ void addValidateProjectionCommand(CLI::App& app) {
     }
     if (r.missed > 0)
       throw Error("validate-projection: " + std::to_string(r.missed) + " of " + std::to_string(r.targets.size()) +
-                  " targets gave no echo");
+                  " targets gave no echo near where the projection puts them");
     if (!pass) throw Error("validate-projection: errors above tolerance");
   });
 }

@@ -76,7 +76,7 @@ ProjectionValidation validateProjection(const SonarConfig& base, const Projectio
   // through `missed`).
   std::vector<double> errors;
   for (const auto& t : result.targets)
-    if (t.pixels > 0) errors.push_back(t.error_px);
+    if (t.seen()) errors.push_back(t.error_px);
   std::sort(errors.begin(), errors.end());
   if (errors.empty()) {
     result.median_error_px = result.max_error_px = std::numeric_limits<double>::quiet_NaN();

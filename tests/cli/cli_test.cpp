@@ -265,24 +265,33 @@ TEST_F(Cli, GoodRenderWritesEverything) {
 }
 
 // frame.json's sonar_config is a sonar file: given back as --sonar (JSON is YAML), it renders
-// the same frame, for a sonar other than the default too.
+// the same frame, for sonars other than the default too (angles pass through degrees and back).
 TEST_F(Cli, FrameJsonSonarConfigRendersTheSameFrame) {
-  const fs::path first = dir_ / "first", second = dir_ / "second";
-  const std::string sonar = write("sonar.yaml",
-                                  "num_beams: 256\nmax_range_m: 15\nbearing_spacing: sine\n"
-                                  "imaging: {speckle: rayleigh, gamma: 0.8}\n");
-  RunResult r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", first, " --sonar " + quote(sonar)));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(readFile(first / "frame.json"));
-  const std::string again = write("again.json", j["sonar_config"].dump(2));
-  r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", second, " --sonar " + quote(again)));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json k = nlohmann::json::parse(readFile(second / "frame.json"));
-  EXPECT_EQ(k["sonar_config"], j["sonar_config"]);
-  EXPECT_EQ(k["range_bins"].get<int>(), 512);  // 15 m in bins of 15/512 m (the resolution follows the range)
-  EXPECT_DOUBLE_EQ(k["sonar_config"]["range_resolution_m"].get<double>(), 15.0 / 512.0);
-  for (const char* f : {"fan.png", "polar.png", "fan_instances.png", "polar_intensity.npy"})
-    EXPECT_EQ(readFile(second / f), readFile(first / f)) << f;
+  const std::string sonars[] = {
+      "num_beams: 256\nmax_range_m: 15\nbearing_spacing: sine\nimaging: {speckle: rayleigh, gamma: 0.8}\n",
+      "num_beams: 16\nbearings_deg: [-59, -52, -44, -35, -26, -18, -11, -4, 3, 10, 17, 25, 34, 43, 51, 58.5]\n"
+      "mount: {x_m: 0.3, z_m: -0.1, tilt_deg: 12.5, yaw_deg: 3, roll_deg: 1.5}\nimaging: {azimuth_beamwidth_deg: 7}\n"};
+  for (size_t i = 0; i < 2; ++i) {
+    const fs::path first = dir_ / ("first" + std::to_string(i)), second = dir_ / ("second" + std::to_string(i));
+    const std::string sonar = write("sonar" + std::to_string(i) + ".yaml", sonars[i]);
+    RunResult r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", first, " --sonar " + quote(sonar)));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(readFile(first / "frame.json"));
+    const std::string again = write("again" + std::to_string(i) + ".json", j["sonar_config"].dump(2));
+    r = flsim(render("scenes/plant.yaml", "-10,-4,-26,20", second, " --sonar " + quote(again)));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json k = nlohmann::json::parse(readFile(second / "frame.json"));
+    EXPECT_EQ(k["sonar_config"], j["sonar_config"]) << i;
+    EXPECT_EQ(k["bearings_rad"], j["bearings_rad"]) << i;
+    EXPECT_EQ(k["sonar_pose"], j["sonar_pose"]) << i;
+    for (const char* f : {"fan.png", "polar.png", "fan_instances.png", "polar_intensity.npy"})
+      EXPECT_EQ(readFile(second / f), readFile(first / f)) << i << " " << f;
+  }
+  // The range bins follow the range: 15 m in bins of 15/512 m.
+  const nlohmann::json j = nlohmann::json::parse(readFile(dir_ / "first0" / "frame.json"));
+  EXPECT_EQ(j["range_bins"].get<int>(), 512);
+  EXPECT_DOUBLE_EQ(j["sonar_config"]["range_resolution_m"].get<double>(), 15.0 / 512.0);
+  EXPECT_EQ(j["sonar_config"]["num_beams"].get<int>(), 256);
 }
 
 // The files hold what the README says: images of the stated sizes and depths, float32 and
@@ -388,7 +397,8 @@ TEST_F(Cli, ValidateProjectionFailsOnATargetWithoutEcho) {
   const RunResult r =
       flsim("validate-projection --ranges 1 --azimuths 2 --target-radius-m 0.0001 --json " + quote(json.string()));
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_EQ(r.err, "flsim: error: validate-projection: 2 of 2 targets gave no echo\n");
+  EXPECT_EQ(r.err,
+            "flsim: error: validate-projection: 2 of 2 targets gave no echo near where the projection puts them\n");
   const nlohmann::json j = nlohmann::json::parse(readFile(json));
   ASSERT_EQ(j["targets"].size(), 2u);
   for (const auto& t : j["targets"]) {

@@ -88,9 +88,9 @@ TEST(LoadMesh, NodeTransformsAreApplied) {
 }
 
 // The fraction of `m`'s vertices (x, y, z) whose turn by 180 deg about z, (-x, -y, z), is also
-// one of its vertices (within 0.1 mm).
+// one of its vertices (within 0.02 mm: the files' coordinates are in micrometres, read as floats).
 double halfTurnSymmetry(const TriangleMesh& m) {
-  const auto cell = [](float x) { return long(std::lround(double(x) * 1e4)); };
+  const auto cell = [](float x) { return long(std::lround(double(x) * 1e5)); };
   std::set<std::array<long, 3>> at;
   for (const auto& v : m.vertices) at.insert({cell(v.x()), cell(v.y()), cell(v.z())});
   long found = 0;
@@ -112,6 +112,9 @@ struct BundledAsset {
   const char* name;
   bool symmetric;
 };
+void PrintTo(const BundledAsset& a, std::ostream* os) {
+  *os << a.name;
+}
 class BundledAssets : public ::testing::TestWithParam<BundledAsset> {};
 
 TEST_P(BundledAssets, SizeDetailAndSymmetryAsDocumented) {
@@ -126,6 +129,12 @@ TEST_P(BundledAssets, SizeDetailAndSymmetryAsDocumented) {
   EXPECT_NEAR(lo.y() + hi.y(), 0.0f, 1e-5);
   EXPECT_GE(m.triangles.size(), 300u);
   EXPECT_LE(m.triangles.size(), 20000u);
+  long degenerate = 0, not_finite = 0;
+  for (const auto& v : m.vertices) not_finite += !v.allFinite();
+  for (const auto& t : m.triangles)
+    degenerate += (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm() < 1e-10f;
+  EXPECT_EQ(not_finite, 0);
+  EXPECT_EQ(degenerate, 0);
   const double symmetry = halfTurnSymmetry(m);
   if (a.symmetric)
     EXPECT_EQ(symmetry, 1.0);

@@ -273,10 +273,15 @@ TEST_F(BadScene, RollAndPitchInBothPoseForms) {
     EXPECT_NEAR(a.spec.pose.roll, degToRad(5.0), 1e-12) << a.spec.name;
     EXPECT_NEAR(a.spec.pose.pitch, degToRad(-7.0), 1e-12) << a.spec.name;
   }
-  // The asset's placed mesh is tilted: its pose rotates the asset's up axis away from z by the
-  // combined roll and pitch, cos(tilt) = cos(roll) cos(pitch) for a ZYX rotation.
-  const Eigen::Vector3d up = s.assets[1].pose().linear() * Eigen::Vector3d::UnitZ();
-  EXPECT_NEAR(up.z(), std::cos(degToRad(5.0)) * std::cos(degToRad(-7.0)), 1e-9);
+  // The placed asset turns by yaw about z, then pitch about y, then roll about x (ZYX): its
+  // forward axis is (cos p cos y, cos p sin y, -sin p) and its up axis has z = cos r cos p.
+  const Eigen::Matrix3d R = s.assets[1].pose().linear();
+  const double y = degToRad(30.0), p = degToRad(-7.0), r = degToRad(5.0);
+  EXPECT_NEAR(R(0, 0), std::cos(p) * std::cos(y), 1e-12);
+  EXPECT_NEAR(R(1, 0), std::cos(p) * std::sin(y), 1e-12);
+  EXPECT_NEAR(R(2, 0), -std::sin(p), 1e-12);
+  EXPECT_NEAR(R(2, 1), std::sin(r) * std::cos(p), 1e-12);
+  EXPECT_NEAR(R(2, 2), std::cos(r) * std::cos(p), 1e-12);
 }
 
 TEST(WaterSpec, AbsorptionAt720kHz) {

@@ -60,10 +60,11 @@ SonarConfig quietConfig() {
   return c;
 }
 
-double meanSeabedIntensity(const SonarFrame& f, double r0, double r1, double res) {
+// Over the seabed's polar cells in ranges [r0, r1] of beams [b0, b1) (all beams if b1 < 0).
+double meanSeabedIntensity(const SonarFrame& f, double r0, double r1, double res, int b0 = 0, int b1 = -1) {
   double sum = 0.0;
   long n = 0;
-  for (int b = 0; b < f.beams; ++b)
+  for (int b = b0; b < (b1 < 0 ? f.beams : b1); ++b)
     for (int k = int(r0 / res); k < int(r1 / res); ++k)
       if (f.polar_instance[f.polarIndex(b, k)] == kSeabedInstance) sum += f.polar[f.polarIndex(b, k)], ++n;
   return n ? sum / n : 0.0;
@@ -117,6 +118,7 @@ TEST(Renderer, AProjectionTargetNoRayHitsIsMissed) {
   EXPECT_EQ(v.missed, 2);
   for (const auto& t : v.targets) {
     EXPECT_EQ(t.pixels, 0);
+    EXPECT_FALSE(t.seen());
     EXPECT_TRUE(std::isnan(t.error_px));
   }
   EXPECT_TRUE(std::isnan(v.median_error_px));
@@ -679,11 +681,12 @@ TEST(Renderer, RayleighSpeckleHasRayleighContrast) {
   EXPECT_NEAR(contrast, std::sqrt(4.0 / kPi - 1.0), 0.05);
 }
 
-// The seabed's mean intensity in band [r0, r1] over that in [r2, r3], of the frame with the
-// imaging option `set` applies and of the one without it: each switch's effect on how the
-// seabed's echo varies with range, divided by the same without it (so what does not change,
-// the other stages, cancels).
-double effectOnRangeFall(const std::function<void(SonarImaging&)>& set, double r0, double r1, double r2, double r3) {
+// The seabed's mean intensity in band [r0, r1] over that in [r2, r3] (in beams [b0, b1), all if
+// b1 < 0), of the frame with the imaging option `set` applies and of the one without it: each
+// switch's effect on how the seabed's echo varies with range, divided by the same without it
+// (so what does not change, the other stages, cancels).
+double effectOnRangeFall(const std::function<void(SonarImaging&)>& set, double r0, double r1, double r2, double r3,
+                         int b0 = 0, int b1 = -1) {
   const Scene scene = testScene(false);
   const RayScene rays(scene);
   double ratio[2];
@@ -695,7 +698,7 @@ double effectOnRangeFall(const std::function<void(SonarImaging&)>& set, double r
     SonarFrame f;
     r.render(sonarPose(c), 1, 0, f);
     const double res = c.range_resolution_m;
-    ratio[with] = meanSeabedIntensity(f, r0, r1, res) / meanSeabedIntensity(f, r2, r3, res);
+    ratio[with] = meanSeabedIntensity(f, r0, r1, res, b0, b1) / meanSeabedIntensity(f, r2, r3, res, b0, b1);
   }
   return ratio[1] / ratio[0];
 }
@@ -718,8 +721,10 @@ TEST(Renderer, WithoutSpreadingLossTheSeabedLosesItsRangeFall) {
 }
 
 // With a 10 deg tilt the seabed at 17.3 m lies on the boresight and at 9.5 m 8.4 deg below it,
-// near the aperture's lower edge (10 deg), where the two-way pattern is sinc^4 (one-way -3 dB at
-// the edge): without it the near seabed gains the inverse of that against the far.
+// near the aperture's lower edge (10 deg), where the two-way pattern is sinc^4 (the one-way
+// sinc^2, -3 dB at the edge, squared): without it the near seabed gains the inverse of that
+// against the far. In the beams within 2 deg of the boresight (off it, the seabed lies at other
+// elevations of the beam).
 TEST(Renderer, WithoutTheElevationPatternTheApertureEdgeBrightens) {
   const double tilt = degToRad(10.0), half = degToRad(10.0);
   const auto twoWay = [&](double R) {
@@ -728,9 +733,11 @@ TEST(Renderer, WithoutTheElevationPatternTheApertureEdgeBrightens) {
     return std::pow(std::sin(x) / x, 4.0);
   };
   const double expected = twoWay(17.3) / twoWay(9.5);
-  const double effect = effectOnRangeFall([](SonarImaging& g) { g.elevation_pattern = false; }, 9.3, 9.7, 17.1, 17.5);
+  const int centre = SonarConfig{}.num_beams / 2, reach = 9;  // 120 deg / 512 beams: 9 beams to 2 deg
+  const double effect = effectOnRangeFall([](SonarImaging& g) { g.elevation_pattern = false; }, 9.3, 9.7, 17.1, 17.5,
+                                          centre - reach, centre + reach);
   EXPECT_GT(expected, 2.0);
-  EXPECT_NEAR(effect, expected, 0.08 * expected);
+  EXPECT_NEAR(effect, expected, 0.04 * expected);
 }
 
 // Receiver noise is exponential intensity of mean noise_db: in the empty water before the seabed

@@ -17,8 +17,8 @@ enum class BearingSpacing { kUniform, kSine };
 struct SonarImaging {
   // Echo strength: reflectivity x incidence term. Off: reflectivity alone.
   bool incidence{true};
-  // Two-way elevation beam pattern (sinc^2 of a uniform aperture, -3 dB one-way at the
-  // aperture edge) weighting the elevation rays. Off: uniform weights.
+  // Elevation beam pattern weighting the elevation rays: a uniform aperture's sinc^2 (-3 dB at
+  // the aperture edge) on transmit and on receive, sinc^4 two-way. Off: uniform weights.
   bool elevation_pattern{true};
   // Two-way spreading (1/R^2 per ray once the footprint area R^2 dOmega is counted) and
   // absorption exp(-2 alpha R).

@@ -6,6 +6,7 @@
 // Lambertian sphere of radius r the intensity-weighted mean range is R - 3r/4, which is the
 // point projected. (A vertical pole is no point target: its points at elevation phi lie at slant
 // range R / cos(phi), so its echo smears to longer range.)
+#include <cmath>
 #include <vector>
 
 #include "flsim/sonar/projection.h"
@@ -19,7 +20,10 @@ struct ProjectionTarget {
   Vector2 expected_px{0.0, 0.0};
   Vector2 measured_px{0.0, 0.0};  // NaN if not seen
   double error_px{0.0};           // NaN if not seen
-  long pixels{0};                 // fan pixels whose strongest return is the target (0 = not seen: a failure)
+  long pixels{0};                 // fan pixels whose strongest return is the target
+  /// Whether the target was seen: it has fan pixels of its own and an echo within the centroid
+  /// window around its projection. One that was not is a failure (counted in `missed`).
+  bool seen() const { return !std::isnan(error_px); }
 };
 
 struct ProjectionValidation {
