@@ -15,6 +15,11 @@
 namespace flsim::cli {
 namespace {
 
+// What was not measured (NaN: a target not seen, or a summary of none) is null in the report.
+nlohmann::json numberOrNull(double x) {
+  return std::isnan(x) ? nlohmann::json() : nlohmann::json(x);
+}
+
 struct ValidateArgs {
   std::string sonar, json;
   double max_median_px{0.5}, max_px{1.5};
@@ -48,16 +53,14 @@ void addValidateProjectionCommand(CLI::App& app) {
       std::printf("%8.3f %8.2f %9.2f %9.2f %9.2f %9.2f %7.3f %6ld\n", t.range_m, radToDeg(t.azimuth_rad),
                   t.expected_px.x(), t.expected_px.y(), t.measured_px.x(), t.measured_px.y(), t.error_px, t.pixels);
       // A target not seen has no measured pixel and no error: null, not a made-up number.
-      const bool seen = t.seen();
       targets.push_back(
           {{"range_m", t.range_m},
            {"azimuth_rad", t.azimuth_rad},
            {"expected_px", {t.expected_px.x(), t.expected_px.y()}},
-           {"measured_px", seen ? nlohmann::json{t.measured_px.x(), t.measured_px.y()} : nlohmann::json()},
-           {"error_px", seen ? nlohmann::json(t.error_px) : nlohmann::json()},
+           {"measured_px", t.seen() ? nlohmann::json{t.measured_px.x(), t.measured_px.y()} : nlohmann::json()},
+           {"error_px", numberOrNull(t.error_px)},
            {"pixels", t.pixels}});
     }
-    const bool seen = r.missed < long(r.targets.size());
     const bool pass = r.missed == 0 && r.median_error_px <= a->max_median_px && r.max_error_px <= a->max_px;
     std::printf("targets %zu  missed %ld  median %.3f px  max %.3f px  -> %s (tolerance median %.2f, max %.2f)\n",
                 r.targets.size(), r.missed, r.median_error_px, r.max_error_px, pass ? "PASS" : "FAIL", a->max_median_px,
@@ -67,8 +70,8 @@ void addValidateProjectionCommand(CLI::App& app) {
                                 {"summary",
                                  {{"count", r.targets.size()},
                                   {"missed", r.missed},
-                                  {"median_error_px", seen ? nlohmann::json(r.median_error_px) : nlohmann::json()},
-                                  {"max_error_px", seen ? nlohmann::json(r.max_error_px) : nlohmann::json()},
+                                  {"median_error_px", numberOrNull(r.median_error_px)},
+                                  {"max_error_px", numberOrNull(r.max_error_px)},
                                   {"tolerance_median_px", a->max_median_px},
                                   {"tolerance_max_px", a->max_px},
                                   {"pass", pass}}}};
